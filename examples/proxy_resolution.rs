@@ -11,9 +11,17 @@ fn main() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     for name in ["0ad_m_naked", "bcn_epileptic", "frankie", "wuson"] {
         let model = sssrig::Model::load(&root.join(format!("samples/{name}.glb"))).unwrap();
-        for res in [96usize, 64, 48] {
+        for (res, simplify) in [
+            (96usize, 0.0),
+            (96, 0.25),
+            (96, 0.5),
+            (96, 1.0),
+            (64, 0.0),
+            (48, 0.0),
+        ] {
             let mut so = sssrig::solid::SolidOptions::default();
             so.proxy.resolution = res;
+            so.simplify = simplify;
             // (every one of these four meshes is open, so the solid is the proxy)
             let t = Instant::now();
             let s = sssrig::solid::solid(&model.mesh, &so).unwrap();
@@ -29,7 +37,7 @@ fn main() {
             )
             .unwrap();
             let tsss = t.elapsed().as_secs_f64();
-            println!("{name} res {res}: proxy tris {} solid {ts:.2}s acd {ta:.2}s leaves {} | sss {tsss:.2}s parts {} leaves {}", s.mesh.triangles().len(), d.leaves().len(), r.skeleton().parts.len(), r.skeleton().leaves());
+            println!("{name} res {res} simplify {simplify}: proxy tris {} solid {ts:.2}s acd {ta:.2}s leaves {} | sss {tsss:.2}s parts {} leaves {}", s.mesh.triangles().len(), d.leaves().len(), r.skeleton().parts.len(), r.skeleton().leaves());
         }
     }
 }

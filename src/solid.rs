@@ -6,6 +6,7 @@
 
 use crate::acd::component::Component;
 use crate::error::Result;
+use crate::mesh::decimate::decimate;
 use crate::mesh::proxy::{watertight_proxy, ProxyOptions};
 use crate::mesh::{topology, Aabb, Mesh, MeshFacts};
 use glam::DVec3;
@@ -38,6 +39,9 @@ pub struct SolidOptions {
     pub max_exact_triangles: usize,
     /// Options of the proxy.
     pub proxy: ProxyOptions,
+    /// The proxy is simplified ([`decimate`]) while every moved vertex stays within this many
+    /// voxels of the planes it replaces; 0 keeps the iso-surface as it is.
+    pub simplify: f64,
 }
 
 impl Default for SolidOptions {
@@ -46,6 +50,7 @@ impl Default for SolidOptions {
             max_hole: 0.3,
             max_exact_triangles: 60_000,
             proxy: ProxyOptions::default(),
+            simplify: 0.25,
         }
     }
 }
@@ -86,6 +91,9 @@ pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
         }
     }
     let proxy = watertight_proxy(mesh, &opts.proxy)?;
+    let voxel = mesh.bbox().max - mesh.bbox().min;
+    let voxel = voxel.max_element() / opts.proxy.resolution as f64;
+    let proxy = decimate(&proxy, opts.simplify * voxel)?;
     finish(
         proxy,
         SolidKind::Proxy {

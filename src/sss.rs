@@ -103,7 +103,11 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
             let part = &d.parts[p];
             let err = quality::error(opts.measure, &part.component, &part.measure, &locals[&p]);
             errors[p] = err;
-            let small = part.measure.volume < opts.min_volume * total;
+            // A part shorter than a link cannot hold a bone of its own: cutting it would only
+            // cluster joints (a foot, a sliver at a crotch, a piece of a thin arm).
+            let short = crate::mesh::pca::oriented_diagonal(&part.component.positions)
+                < opts.min_link * d.diagonal;
+            let small = part.measure.volume < opts.min_volume * total || short;
             let closed_up = part.genus == 0 && !d.has_self_opening(p);
             let acceptable = (err <= opts.tau && closed_up) || small;
             let room = d.leaves().len() < opts.max_parts;
@@ -177,7 +181,6 @@ fn level_skeleton(
         method: opts.method,
         min_link: opts.min_link * d.diagonal,
         weights: opts.weights,
-        unit: d.diagonal,
     };
     let mut locals = HashMap::new();
     let skeleton = Skeleton::assemble(d, parts, |p, openings| {

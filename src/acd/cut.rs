@@ -142,16 +142,43 @@ impl<'a> Work<'a> {
                 [u.dot(q), v.dot(q)]
             })
             .collect();
+        // Points within a hair of the one before (two edges crossing the plane at nearly one
+        // point, around a sliver triangle) are left to `restore_dropped`: earcut can mistake such
+        // a pair for a crossing of the polygon.
+        let extent = flat
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+        let hair = 1e-9 * extent;
+        let mut kept: Vec<u32> = Vec::with_capacity(flat.len());
         let mut holes = Vec::new();
         let mut start = 0u32;
         for &l in loops {
-            if start > 0 {
-                holes.push(start);
+            let len = self.s.loops[l].len() as u32;
+            let first = kept.len();
+            for i in start..start + len {
+                let q = DVec2::from_array(flat[i as usize]);
+                let near = |j: u32| DVec2::from_array(flat[j as usize]).distance(q) <= hair;
+                let repeats = kept[first..].last().is_some_and(|&j| near(j))
+                    || (i + 1 == start + len && kept.get(first).is_some_and(|&j| near(j)));
+                if !repeats {
+                    kept.push(i);
+                }
             }
-            start += self.s.loops[l].len() as u32;
+            if kept.len() - first < 3 {
+                kept.truncate(first);
+            } else if first > 0 {
+                holes.push(first as u32);
+            }
+            start += len;
         }
         let mut tris: Vec<u32> = Vec::new();
-        earcut::Earcut::new().earcut(flat.iter().copied(), &holes, &mut tris);
+        earcut::Earcut::new().earcut(kept.iter().map(|&i| flat[i as usize]), &holes, &mut tris);
+        tris.iter_mut().for_each(|i| *i = kept[*i as usize]);
+        let lengths: Vec<u32> = loops
+            .iter()
+            .map(|&l| self.s.loops[l].len() as u32)
+            .collect();
+        let tris = restore_dropped(tris, &lengths);
         let two_d = |i: u32| DVec2::from_array(flat[i as usize]);
         let covered: f64 = tris
             .chunks_exact(3)
@@ -162,9 +189,15 @@ impl<'a> Work<'a> {
                 "capping covered {covered:e} of a region of area {area:e}"
             )));
         }
+        // Earcut winds every triangle alike; their summed area tells which way (one sign for all,
+        // since a sliver's own area is rounding noise). In the (u, v) basis, counter-clockwise
+        // means facing +n.
+        let ccw = tris
+            .chunks_exact(3)
+            .map(|t| signed_area(&[two_d(t[0]), two_d(t[1]), two_d(t[2])]))
+            .sum::<f64>()
+            >= 0.0;
         for t in tris.chunks_exact(3) {
-            // In the (u, v) basis, counter-clockwise means facing +n.
-            let ccw = signed_area(&[two_d(t[0]), two_d(t[1]), two_d(t[2])]) >= 0.0;
             let [i, j, k] = [t[0], t[1], t[2]].map(|i| ring_points[i as usize]);
             let (i, j) = if ccw { (i, j) } else { (j, i) };
             let neg = [
@@ -213,12 +246,122 @@ impl<'a> Work<'a> {
     }
 }
 
+/// Puts back into the cap the ring points left out of its triangulation. Earcut drops a point that
+/// repeats its neighbour or lies on the line through its neighbours (common on the flat, gridded sides of
+/// voxel proxies and boxes); the cap's edge then skips a point that the split sides hold, and
+/// the piece would not be closed. Each cap triangle (a, b, c) whose side a → b skips ring points
+/// p₁ … p_k (all dropped) is replaced by the fan (a, p₁, c), (p₁, p₂, c), …, (p_k, b, c): the same
+/// area, now with every ring edge. `lengths` are the rings' lengths, in earcut's order.
+fn restore_dropped(tris: Vec<u32>, lengths: &[u32]) -> Vec<u32> {
+    let total: u32 = lengths.iter().sum();
+    let mut used = vec![false; total as usize];
+    tris.iter().for_each(|&i| used[i as usize] = true);
+    if used.iter().all(|&u| u) {
+        return tris;
+    }
+    // Ring of each point: its first index and length.
+    let mut ring = Vec::with_capacity(total as usize);
+    let mut start = 0;
+    for &len in lengths {
+        ring.extend(std::iter::repeat_n((start, len), len as usize));
+        start += len;
+    }
+    let next = |i: u32| {
+        let (s, len) = ring[i as usize];
+        s + (i - s + 1) % len
+    };
+    // The dropped points from a forward to b, if a reaches b through dropped points only.
+    let skipped = |a: u32, b: u32| -> Option<Vec<u32>> {
+        if ring[a as usize] != ring[b as usize] {
+            return None;
+        }
+        let mut path = Vec::new();
+        let mut at = next(a);
+        while at != b {
+            if used[at as usize] || at == a {
+                return None;
+            }
+            path.push(at);
+            at = next(at);
+        }
+        (!path.is_empty()).then_some(path)
+    };
+    let mut out = Vec::with_capacity(tris.len() + 3 * (total as usize));
+    for t in tris.chunks_exact(3) {
+        let mut fan = None;
+        for k in 0..3 {
+            let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+            // The side a → b runs along the ring either forward or backward.
+            if let Some(p) = skipped(a, b) {
+                fan = Some((a, b, c, p));
+            } else if let Some(mut p) = skipped(b, a) {
+                p.reverse();
+                fan = Some((a, b, c, p));
+            }
+            if fan.is_some() {
+                break;
+            }
+        }
+        match fan {
+            Some((a, b, c, p)) => {
+                let chain: Vec<u32> = std::iter::once(a).chain(p).chain([b]).collect();
+                for w in chain.windows(2) {
+                    out.extend([w[0], w[1], c]);
+                }
+            }
+            None => out.extend_from_slice(t),
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::acd::component::tests::box_component;
     use crate::acd::component::SURFACE;
     use crate::acd::section::Plane;
+
+    #[test]
+    fn a_cut_whose_rim_has_collinear_points_is_capped_closed() {
+        // A bar of unit cells: its sides are grids, so the rim of a cut across it runs through
+        // collinear points (which earcut leaves out) on every side.
+        let cells: Vec<[i32; 3]> = (0..6).map(|i| [i % 3, i / 3, 0]).collect();
+        let bar = crate::shapes::polycube(&cells, 1.0).unwrap();
+        let c = Component::from_solid(&bar).unwrap();
+        let e = crate::mesh::topology::edges(&c.triangles);
+        let s = Section::new(
+            &c,
+            &e,
+            Plane::through(DVec3::new(1.5, 0.0, 0.0), DVec3::X),
+            1e-9,
+        )
+        .unwrap();
+        let pieces = cut(&c, &e, &s, 0, 3).unwrap();
+        assert_eq!(pieces.len(), 2);
+        let total: f64 = pieces.iter().map(Component::volume).sum();
+        assert!((total - 6.0).abs() < 1e-9, "{total}");
+        pieces.iter().for_each(|p| p.validate().unwrap());
+    }
+
+    #[test]
+    fn dropped_ring_points_come_back_as_a_fan() {
+        // A square ring 0-1-2-3-4-5 with 1 and 4 on its sides, triangulated without them.
+        let tris = restore_dropped(vec![0, 2, 3, 0, 3, 5], &[6]);
+        let mut sides: Vec<(u32, u32)> = tris
+            .chunks_exact(3)
+            .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+            .collect();
+        sides.sort_unstable();
+        for i in 0..6u32 {
+            let (a, b) = (i, (i + 1) % 6);
+            assert!(
+                sides.contains(&(a, b)) || sides.contains(&(b, a)),
+                "ring edge {a}-{b}"
+            );
+        }
+        assert_eq!(tris.len(), 4 * 3);
+    }
 
     #[test]
     fn a_box_cut_in_two_keeps_its_volume_and_every_vertex() {

@@ -22,6 +22,9 @@ use rayon::prelude::*;
 pub const FLAT: f64 = 1e-3;
 /// A hull at least this much larger than its component (by volume) has a pocket somewhere.
 pub const ROOMY: f64 = 1.02;
+/// Faces lower than this fraction of the hull's radius (twice the area over the longest side) are
+/// slivers, left out of the straight-line concavity.
+const SLIVER: f64 = 1e-4;
 
 /// The facts ACD and SSS need about a component.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,7 +72,7 @@ pub fn measure(c: &Component) -> Result<Measure> {
     }
     let flat_sided = best.0 <= FLAT * radius && hull.volume() > ROOMY * c.volume();
     if flat_sided {
-        if let Some(ray) = deepest_ray(c, &plain, &facet_planes(&hull), 1e-6 * radius) {
+        if let Some(ray) = deepest_ray(c, &plain, &facet_planes(&hull), 1e-6 * radius, radius) {
             best = ray;
         }
     }
@@ -94,13 +97,21 @@ fn deepest_ray(
     plain: &[f64],
     planes: &[(DVec3, f64)],
     on_hull: f64,
+    on_hull_radius: f64,
 ) -> Option<(f64, usize, Option<DVec3>)> {
     (0..c.triangles.len())
         .into_par_iter()
         .filter_map(|t| {
             let tri = c.triangles[t];
             let [a, b, d] = tri.map(|v| c.positions[v as usize]);
-            let n = (b - a).cross(d - a).try_normalize()?;
+            let cross = (b - a).cross(d - a);
+            // A sliver face (a step a hair high, left where a cut passed just off a vertex) has
+            // no pocket under it; a ray along its normal would graze the flat face beside it.
+            let longest = (b - a).length().max((d - b).length()).max((a - d).length());
+            if cross.length() < SLIVER * on_hull_radius * longest {
+                return None;
+            }
+            let n = cross.try_normalize()?;
             (0..3)
                 .filter(|&k| plain[tri[k] as usize] <= on_hull)
                 .map(|k| {

@@ -59,10 +59,11 @@ pub struct Candidate {
 /// Every plane's cross-section area is found first (cheap); planes are then examined in order of
 /// area, a few at a time, until one achieves the goal and the areas pass [`NARROW`] times its area,
 /// so hulls are built for a handful of candidates only; of the narrow ones the nearest to the knot
-/// comes first. When none does (or with
-/// `exhaustive`), every plane is scored by the largest concavity its pieces keep and the list is
-/// ordered by that. `eps` is the distance below which a vertex counts as on a plane.
-pub fn candidates(search: &Search, exhaustive: bool) -> Vec<Candidate> {
+/// comes first. When none does (unless `scan` is [`Scan::GoodOnly`], which then gives none), or
+/// with [`Scan::Exhaustive`], every plane is scored by the largest concavity its pieces keep and the
+/// list is ordered by that. Also says whether every plane was scored. `eps` is the distance below
+/// which a vertex counts as on a plane.
+pub fn candidates(search: &Search, scan: Scan) -> (Vec<Candidate>, bool) {
     let Search {
         component: c,
         edges,
@@ -99,7 +100,7 @@ pub fn candidates(search: &Search, exhaustive: bool) -> Vec<Candidate> {
         .collect();
     let order = by_area_then_nearness(by_area.iter().map(|p| p.1).fold(0.0, f64::max));
     by_area.sort_by(|a, b| order((a.1, a.0.signed(knot)), (b.1, b.0.signed(knot))));
-    if !exhaustive {
+    if scan != Scan::Exhaustive {
         let mut found: Vec<Candidate> = Vec::new();
         let mut limit = f64::INFINITY;
         for batch in by_area.chunks(BATCH) {
@@ -139,7 +140,10 @@ pub fn candidates(search: &Search, exhaustive: bool) -> Vec<Candidate> {
                 };
                 near.then(score)
             });
-            return found;
+            return (found, false);
+        }
+        if scan == Scan::GoodOnly {
+            return (Vec::new(), false);
         }
     }
     let mut all: Vec<Candidate> = by_area
@@ -157,7 +161,18 @@ pub fn candidates(search: &Search, exhaustive: bool) -> Vec<Candidate> {
         let (ra, rb) = (rank(a), rank(b));
         ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
     });
-    all
+    (all, true)
+}
+
+/// How far [`candidates`] looks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scan {
+    /// The narrowest cuts that achieve the goal; every plane scored when none does.
+    Narrowest,
+    /// Only the narrowest cuts that achieve the goal.
+    GoodOnly,
+    /// Every plane scored.
+    Exhaustive,
 }
 
 /// What the search for a cut of one component starts from.
@@ -206,14 +221,17 @@ fn good(k: &Candidate, before: f64, goal: Goal) -> bool {
     k.bulk >= MIN_BULK && achieves
 }
 
-/// Orders cuts by cross-section area rounded to a millionth of `scale`, then by the plane's
-/// distance from the knot: parallel planes through a prism have one area, and a rotated copy must
-/// not be cut elsewhere because of rounding. (Rounding, not a tolerance, keeps the order total.)
+/// Orders cuts by cross-section area rounded to a millionth of `scale` (an area), then by the
+/// plane's distance from the knot rounded to a millionth of √scale: parallel planes through a prism
+/// have one area, planes through the knot one distance, and a rotated copy must not be cut
+/// elsewhere because of rounding. (Rounding, not a tolerance, keeps the order total.)
 fn by_area_then_nearness(scale: f64) -> impl Fn((f64, f64), (f64, f64)) -> std::cmp::Ordering {
     let unit = (scale * 1e-6).max(f64::MIN_POSITIVE);
+    let length = (scale.sqrt() * 1e-6).max(f64::MIN_POSITIVE);
     move |(a, da), (b, db)| {
         let (qa, qb) = ((a / unit).round(), (b / unit).round());
-        qa.total_cmp(&qb).then(da.abs().total_cmp(&db.abs()))
+        let (na, nb) = ((da.abs() / length).round(), (db.abs() / length).round());
+        qa.total_cmp(&qb).then(na.total_cmp(&nb))
     }
 }
 

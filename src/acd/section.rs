@@ -69,11 +69,11 @@ pub struct Section {
 }
 
 impl Section {
-    /// Cuts `c` (whose edges are `edges`) by `plane`, first moving the plane by at most a few
-    /// `eps` along its normal so that no vertex is within `eps` of it (then every crossing is
-    /// proper and the loops are simple).
+    /// Cuts `c` (whose edges are `edges`) by `plane`, first moving the plane by a small multiple
+    /// of `eps` along its normal so that no vertex is within [`CLEARANCE`] `eps` of it (then every
+    /// crossing is proper, no two crossings coincide, and the loops are simple).
     pub fn new(c: &Component, edges: &Edges, plane: Plane, eps: f64) -> Result<Section> {
-        let plane = nudge(c, plane, eps);
+        let plane = nudge(c, plane, CLEARANCE * eps);
         let positive: Vec<bool> = c.positions.iter().map(|&p| plane.signed(p) > 0.0).collect();
         let mut edge_point = vec![NONE; edges.edges.len()];
         let mut points = Vec::new();
@@ -82,7 +82,7 @@ impl Section {
                 let (a, b) = (c.positions[e.a as usize], c.positions[e.b as usize]);
                 let (sa, sb) = (plane.signed(a), plane.signed(b));
                 edge_point[i] = points.len() as u32;
-                points.push(crossing(a, b, sa, sb, SNAP * eps));
+                points.push(crossing(a, b, sa, sb));
             }
         }
         let loops = chain_loops(c, edges, &edge_point, points.len())?;
@@ -127,23 +127,15 @@ impl Section {
     }
 }
 
-/// A crossing within this many `eps` of an edge's end is put at the end: the plane was only moved
-/// off that vertex, and a crossing a hair's breadth from it would leave a sliver of surface (a step
-/// a few `eps` high that rays along a flat face would graze for its whole width).
-const SNAP: f64 = 100.0;
+/// How far (in `eps`) the plane is kept from every vertex. A crossing a hair's breadth from a
+/// vertex would leave a sliver of surface (a step a few `eps` high that rays along a flat face
+/// would graze for its whole width); putting such crossings at the vertex instead would make
+/// crossings on different edges coincide, and the cap's polygon touch itself.
+const CLEARANCE: f64 = 100.0;
 
-/// Where edge ab (signed distances sa, sb of opposite signs) crosses the plane, put at an end of
-/// the edge when within `snap` of it.
-fn crossing(a: DVec3, b: DVec3, sa: f64, sb: f64, snap: f64) -> DVec3 {
-    let t = sa / (sa - sb);
-    let len = a.distance(b);
-    if t * len <= snap {
-        a
-    } else if (1.0 - t) * len <= snap {
-        b
-    } else {
-        a + (b - a) * t
-    }
+/// Where edge ab (signed distances sa, sb of opposite signs) crosses the plane.
+fn crossing(a: DVec3, b: DVec3, sa: f64, sb: f64) -> DVec3 {
+    a + (b - a) * (sa / (sa - sb))
 }
 
 /// Moves the plane off the vertices: a vertex on the plane would make a crossing degenerate.

@@ -5,7 +5,7 @@
 use super::component::{Component, NO_ORIGIN};
 use super::cut::cut;
 use super::measure::{measure, Measure};
-use super::plane_search::{candidates, Goal, Search};
+use super::plane_search::{candidates, Candidate, Goal, Scan, Search};
 use super::section::Plane;
 use crate::error::{Error, Result};
 use crate::mesh::topology;
@@ -113,38 +113,48 @@ impl Decomposition {
         let m = self.parts[i].measure;
         // A handle is opened, an opened ring separated, if such a cut exists; otherwise (and for
         // any other part) the knot is resolved, by the best cut there is.
-        let resolve = (Goal::Resolve, m.knot_vertex, m.knot_normal);
-        let mut attempts = Vec::with_capacity(3);
+        let mut goals = Vec::with_capacity(2);
         if self.parts[i].genus > 0 {
-            attempts.push(((Goal::OpenHandle, m.knot_vertex, m.knot_normal), false));
+            goals.push((Goal::OpenHandle, m.knot_vertex, m.knot_normal, false));
         } else if let Some((a, b)) = self.self_opening(i) {
-            attempts.push((
-                (Goal::Separate { a, b }, self.farthest_from_caps(i), None),
+            goals.push((
+                Goal::Separate { a, b },
+                self.farthest_from_caps(i),
+                None,
                 false,
             ));
         }
-        attempts.extend([(resolve, false), (resolve, true)]);
-        for ((goal, knot, knot_normal), exhaustive) in attempts {
-            let search = Search {
-                component: c,
-                edges: &edges,
-                knot,
-                knot_normal,
-                concavity: m.concavity,
-                goal,
-                eps,
-            };
-            for cand in candidates(&search, exhaustive).into_iter().take(8) {
-                let Ok(pieces) = cut(c, &edges, &cand.section, cand.region, opening) else {
-                    continue;
-                };
-                let sliver = pieces
-                    .iter()
-                    .any(|p| p.volume() < 0.25 * cand.area.powf(1.5));
-                if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= 0.25) {
-                    continue;
+        goals.push((Goal::Resolve, m.knot_vertex, m.knot_normal, true));
+        let search = |goal, knot, knot_normal, concavity| Search {
+            component: c,
+            edges: &edges,
+            knot,
+            knot_normal,
+            concavity,
+            goal,
+            eps,
+        };
+        for (goal, knot, knot_normal, exhaustive) in goals {
+            let s = search(goal, knot, knot_normal, m.concavity);
+            let (list, all) = candidates(&s, Scan::Narrowest);
+            if let Some(found) = first_cut(&s, list, opening) {
+                return self.adopt(i, found.0, opening, found.1).map(Some);
+            }
+            // The narrowest good cuts could not be made: the best of every plane, then.
+            if exhaustive && !all {
+                let list = candidates(&s, Scan::Exhaustive).0;
+                if let Some(found) = first_cut(&s, list, opening) {
+                    return self.adopt(i, found.0, opening, found.1).map(Some);
                 }
-                return self.adopt(i, cand.section.plane, opening, pieces).map(Some);
+            }
+        }
+        // When nothing resolves the knot, the next deepest pockets elsewhere are tried: a knot
+        // that no plane can resolve (a crease between two bulges) must not keep the part from
+        // being cut where it can be.
+        for (knot, concavity) in other_knots(c, m.knot_vertex, m.concavity)? {
+            let s = search(Goal::Resolve, knot, None, concavity);
+            if let Some(found) = first_cut(&s, candidates(&s, Scan::GoodOnly).0, opening) {
+                return self.adopt(i, found.0, opening, found.1).map(Some);
             }
         }
         Ok(None)
@@ -284,3 +294,65 @@ pub fn acd(d: &mut Decomposition, opts: &AcdOptions) -> Result<()> {
         }
     }
 }
+
+/// The first of the best 8 `candidates` of `search` that can be cut and leaves no sliver: its
+/// plane and pieces.
+fn first_cut(
+    search: &Search,
+    candidates: Vec<Candidate>,
+    opening: u32,
+) -> Option<(Plane, Vec<Component>)> {
+    for cand in candidates.into_iter().take(8) {
+        let Ok(pieces) = cut(
+            search.component,
+            search.edges,
+            &cand.section,
+            cand.region,
+            opening,
+        ) else {
+            continue;
+        };
+        let sliver = pieces
+            .iter()
+            .any(|p| p.volume() < 0.25 * cand.area.powf(1.5));
+        if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= 0.25) {
+            continue;
+        }
+        return Some((cand.section.plane, pieces));
+    }
+    None
+}
+
+/// Up to [`OTHER_KNOTS`] more knots of component `c` besides `knot` (of concavity `concavity`):
+/// the vertices deepest below its hull, each farther than [`KNOT_SPACING`] of the component's
+/// extent from the knots before it and at least [`OTHER_DEPTH`] as deep as the knot; with their
+/// depths. They are only computed when the knot cannot be resolved, which is rare.
+fn other_knots(c: &Component, knot: usize, concavity: f64) -> Result<Vec<(usize, f64)>> {
+    let hull = crate::hull::convex_hull(&c.positions)?;
+    let depth = hull.surface_distances(&c.positions);
+    let spacing = KNOT_SPACING * crate::mesh::pca::oriented_diagonal(&c.positions);
+    let mut order: Vec<usize> = (0..c.positions.len())
+        .filter(|&v| depth[v] >= OTHER_DEPTH * concavity)
+        .collect();
+    order.sort_by(|&a, &b| depth[b].total_cmp(&depth[a]).then(a.cmp(&b)));
+    let mut chosen: Vec<(usize, f64)> = Vec::new();
+    let mut taken = vec![c.positions[knot]];
+    for v in order {
+        if chosen.len() == OTHER_KNOTS {
+            break;
+        }
+        let p = c.positions[v];
+        if taken.iter().all(|q| q.distance(p) > spacing) {
+            taken.push(p);
+            chosen.push((v, depth[v]));
+        }
+    }
+    Ok(chosen)
+}
+
+/// How many other knots a part tries when its own cannot be resolved.
+const OTHER_KNOTS: usize = 4;
+/// Other knots lie at least this share of the component's extent from each other and the knot.
+const KNOT_SPACING: f64 = 0.1;
+/// Other knots are at least this share as deep as the knot.
+const OTHER_DEPTH: f64 = 0.25;

@@ -47,8 +47,6 @@ pub struct LocalParams {
     pub min_link: f64,
     /// The matching score's weights.
     pub weights: MatchWeights,
-    /// Length unit of the matching score (the solid's diagonal).
-    pub unit: f64,
 }
 
 /// A local skeleton: nodes and bones. Nodes 0..openings are the opening centroids in the order
@@ -207,7 +205,10 @@ fn by_axis(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
     };
     let (pts, ts) = (&axis.points, &axis.ts);
     let n = shape.openings.len();
-    let assigned = optimal_matching(shape.openings, pts, p.weights, p.unit);
+    // Link lengths are measured in the part's own axis length: against a unit as large as the
+    // whole solid, sending the two ends' openings of a shin to one middle point would cost less
+    // than the second axis point it saves (s2), and the leg would fold back on itself.
+    let assigned = optimal_matching(shape.openings, pts, p.weights, 2.0 * axis.half_length);
     let mut used: Vec<usize> = assigned.clone();
     used.sort_unstable();
     used.dedup();

@@ -1,0 +1,348 @@
+//! Simplification of a closed manifold mesh by edge collapses ordered by the quadric error metric
+//! (Garland & Heckbert, "Surface simplification using quadric error metrics", SIGGRAPH 1997).
+//!
+//! The voxel proxy (see [`super::proxy`]) spends most of its triangles on flat and gently curved
+//! skin: a 96-voxel proxy of a character has 50–75k triangles, and the decomposition's cost grows
+//! with them. Collapsing edges while the moved vertex stays within a fraction of a voxel of every
+//! plane it came from keeps the shape the decomposition sees and removes most of those triangles.
+//!
+//! Each vertex carries the quadric of the planes of its original triangles (one unit-weight plane
+//! per incident triangle, so the error of a point is the sum of its squared distances to them and
+//! bounds its distance to each). An edge u–v collapses to the point that minimises the summed
+//! quadric (or the better of u, v and their midpoint when that is ill-conditioned). A collapse is
+//! taken only if it keeps the surface closed and manifold — the link condition: u and v share
+//! exactly the two neighbours opposite their edge, and neither of those is left with fewer than
+//! three neighbours — and turns no surviving triangle by more than about 70° or into a sliver.
+//! Collapses are taken cheapest first (a binary heap, stale entries skipped by per-vertex
+//! versions), so the result is deterministic and the work is O(n log n).
+
+use super::Mesh;
+use crate::error::Result;
+use glam::{DMat3, DVec3};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// A symmetric 4×4 quadric Σ (n·p + d)² over planes (n, d), stored as its upper triangle.
+#[derive(Clone, Copy, Debug, Default)]
+struct Quadric([f64; 10]);
+
+impl Quadric {
+    fn plane(n: DVec3, d: f64) -> Quadric {
+        Quadric([
+            n.x * n.x,
+            n.x * n.y,
+            n.x * n.z,
+            n.x * d,
+            n.y * n.y,
+            n.y * n.z,
+            n.y * d,
+            n.z * n.z,
+            n.z * d,
+            d * d,
+        ])
+    }
+
+    fn add(&self, o: &Quadric) -> Quadric {
+        Quadric(std::array::from_fn(|i| self.0[i] + o.0[i]))
+    }
+
+    /// Σ (n·p + d)².
+    fn error(&self, p: DVec3) -> f64 {
+        let q = &self.0;
+        let (x, y, z) = (p.x, p.y, p.z);
+        (q[0] * x * x + 2.0 * q[1] * x * y + 2.0 * q[2] * x * z + 2.0 * q[3] * x)
+            + (q[4] * y * y + 2.0 * q[5] * y * z + 2.0 * q[6] * y)
+            + (q[7] * z * z + 2.0 * q[8] * z)
+            + q[9]
+    }
+
+    /// The point minimising the quadric, if its 3×3 part is well conditioned.
+    fn minimum(&self) -> Option<DVec3> {
+        let q = &self.0;
+        let a = DMat3::from_cols(
+            DVec3::new(q[0], q[1], q[2]),
+            DVec3::new(q[1], q[4], q[5]),
+            DVec3::new(q[2], q[5], q[7]),
+        );
+        let det = a.determinant();
+        // det is the product of the eigenvalues; their sum is the trace. A nearly flat or nearly
+        // cylindrical neighbourhood has a tiny eigenvalue: the minimum then slides far along it.
+        let trace = q[0] + q[4] + q[7];
+        if det.abs() <= 1e-6 * trace.powi(3) {
+            return None;
+        }
+        let p = a.inverse() * DVec3::new(-q[3], -q[6], -q[8]);
+        p.is_finite().then_some(p)
+    }
+}
+
+/// The smallest cosine between a triangle's normal before and after a collapse (about 70°).
+const MIN_TURN_COS: f64 = 0.35;
+
+/// The smallest quality 4√3·area / Σ side² (1 for an equilateral triangle) a collapse may leave.
+const MIN_QUALITY: f64 = 0.05;
+
+/// Simplifies the closed manifold `mesh` by edge collapses while each moved vertex stays within
+/// `max_error` of the planes of the triangles it replaces (see the module doc). Returns the mesh
+/// unchanged if `max_error` is not positive. The result is closed and manifold when the input is.
+pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
+    if max_error.is_nan() || max_error <= 0.0 {
+        return Ok(mesh.clone());
+    }
+    let mut s = State::new(mesh);
+    let limit = max_error * max_error;
+    let mut heap = BinaryHeap::new();
+    for (a, b) in s.edges() {
+        s.push(&mut heap, a, b);
+    }
+    while let Some(Reverse((cost, a, b, va, vb))) = heap.pop() {
+        if s.version[a as usize] != va || s.version[b as usize] != vb {
+            continue;
+        }
+        if f64::from_bits(cost) > limit {
+            break;
+        }
+        let p = s.target(a, b).0;
+        if s.can_collapse(a, b, p) {
+            s.collapse(a, b, p);
+            for w in s.neighbours(a) {
+                s.push(&mut heap, a, w);
+            }
+        }
+    }
+    s.finish()
+}
+
+struct State {
+    positions: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
+    alive: Vec<bool>,
+    /// Triangles around each vertex (live ones only).
+    around: Vec<Vec<u32>>,
+    quadric: Vec<Quadric>,
+    version: Vec<u32>,
+}
+
+type Entry = Reverse<(u64, u32, u32, u32, u32)>;
+
+impl State {
+    fn new(mesh: &Mesh) -> State {
+        let positions = mesh.positions().to_vec();
+        let triangles = mesh.triangles().to_vec();
+        let n = positions.len();
+        let mut around = vec![Vec::new(); n];
+        let mut quadric = vec![Quadric::default(); n];
+        for (t, tri) in triangles.iter().enumerate() {
+            let [a, b, c] = tri.map(|v| positions[v as usize]);
+            let normal = (b - a).cross(c - a).normalize_or_zero();
+            let q = Quadric::plane(normal, -normal.dot(a));
+            for &v in tri {
+                around[v as usize].push(t as u32);
+                quadric[v as usize] = quadric[v as usize].add(&q);
+            }
+        }
+        State {
+            alive: vec![true; triangles.len()],
+            positions,
+            triangles,
+            around,
+            quadric,
+            version: vec![0; n],
+        }
+    }
+
+    /// Every edge once, as (smaller, larger) vertex.
+    fn edges(&self) -> Vec<(u32, u32)> {
+        let mut e: Vec<(u32, u32)> = self
+            .triangles
+            .iter()
+            .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
+            .collect();
+        e.sort_unstable();
+        e.dedup();
+        e
+    }
+
+    /// The collapse point of edge a–b and its error.
+    fn target(&self, a: u32, b: u32) -> (DVec3, f64) {
+        let q = self.quadric[a as usize].add(&self.quadric[b as usize]);
+        let (pa, pb) = (self.positions[a as usize], self.positions[b as usize]);
+        let candidates = q.minimum().into_iter().chain([pa, pb, (pa + pb) * 0.5]);
+        let mut best = (pa, f64::INFINITY);
+        for p in candidates {
+            let e = q.error(p).max(0.0);
+            if e < best.1 {
+                best = (p, e);
+            }
+        }
+        best
+    }
+
+    fn push(&self, heap: &mut BinaryHeap<Entry>, a: u32, b: u32) {
+        let (a, b) = (a.min(b), a.max(b));
+        let cost = self.target(a, b).1;
+        heap.push(Reverse((
+            cost.to_bits(),
+            a,
+            b,
+            self.version[a as usize],
+            self.version[b as usize],
+        )));
+    }
+
+    fn neighbours(&self, v: u32) -> Vec<u32> {
+        let mut n: Vec<u32> = self.around[v as usize]
+            .iter()
+            .flat_map(|&t| self.triangles[t as usize])
+            .filter(|&w| w != v)
+            .collect();
+        n.sort_unstable();
+        n.dedup();
+        n
+    }
+
+    fn can_collapse(&self, a: u32, b: u32, p: DVec3) -> bool {
+        let (na, nb) = (self.neighbours(a), self.neighbours(b));
+        let shared: Vec<u32> = na
+            .iter()
+            .copied()
+            .filter(|w| nb.binary_search(w).is_ok())
+            .collect();
+        // On a closed manifold a vertex has as many neighbours as triangles around it.
+        if shared.len() != 2 || shared.iter().any(|&w| self.around[w as usize].len() <= 3) {
+            return false;
+        }
+        for &t in self.around[a as usize]
+            .iter()
+            .chain(&self.around[b as usize])
+        {
+            let tri = self.triangles[t as usize];
+            if tri.contains(&a) && tri.contains(&b) {
+                continue;
+            }
+            let old = tri.map(|v| self.positions[v as usize]);
+            let new = tri.map(|v| {
+                if v == a || v == b {
+                    p
+                } else {
+                    self.positions[v as usize]
+                }
+            });
+            let (n0, n1) = (normal(old), normal(new));
+            if n1.length_squared() == 0.0
+                || n0.normalize_or_zero().dot(n1.normalize()) < MIN_TURN_COS
+                || quality(new) < MIN_QUALITY
+            {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Collapses b into a, which moves to `p`.
+    fn collapse(&mut self, a: u32, b: u32, p: DVec3) {
+        let moved = std::mem::take(&mut self.around[b as usize]);
+        for t in moved {
+            let tri = &mut self.triangles[t as usize];
+            if tri.contains(&a) {
+                self.alive[t as usize] = false;
+                for v in *tri {
+                    if v != b {
+                        self.around[v as usize].retain(|&x| x != t);
+                    }
+                }
+            } else {
+                tri.iter_mut().filter(|v| **v == b).for_each(|v| *v = a);
+                self.around[a as usize].push(t);
+            }
+        }
+        self.positions[a as usize] = p;
+        self.quadric[a as usize] = self.quadric[a as usize].add(&self.quadric[b as usize]);
+        self.version[a as usize] += 1;
+        self.version[b as usize] += 1;
+    }
+
+    fn finish(self) -> Result<Mesh> {
+        let kept = self
+            .triangles
+            .into_iter()
+            .zip(self.alive)
+            .filter_map(|(t, alive)| alive.then_some(t))
+            .collect();
+        Mesh::new(self.positions, kept)
+    }
+}
+
+fn normal([a, b, c]: [DVec3; 3]) -> DVec3 {
+    (b - a).cross(c - a)
+}
+
+fn quality(t: [DVec3; 3]) -> f64 {
+    let [a, b, c] = t;
+    let sides = (b - a).length_squared() + (c - b).length_squared() + (a - c).length_squared();
+    if sides == 0.0 {
+        return 0.0;
+    }
+    2.0 * 3f64.sqrt() * normal(t).length() / sides
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::geometry::signed_volume;
+    use crate::shapes;
+
+    fn facts_ok(m: &Mesh) {
+        let f = m.facts();
+        assert!(
+            f.closed && f.non_manifold_edges == 0 && f.orientable,
+            "{f:?}"
+        );
+    }
+
+    #[test]
+    fn a_finely_split_cube_comes_back_to_few_triangles_and_the_same_volume() {
+        let cells: Vec<[i32; 3]> = (0..64).map(|i| [i % 4, i / 4 % 4, i / 16]).collect();
+        let cube = shapes::polycube(&cells, 0.25).unwrap();
+        let before = cube.triangles().len();
+        let d = decimate(&cube, 1e-6).unwrap();
+        facts_ok(&d);
+        assert!(
+            d.triangles().len() <= before / 10,
+            "{} of {before}",
+            d.triangles().len()
+        );
+        let v = signed_volume(d.positions(), d.triangles());
+        assert!((v - 1.0).abs() < 1e-9, "volume {v}");
+    }
+
+    #[test]
+    fn a_sphere_keeps_its_shape_within_the_error() {
+        let sphere = shapes::icosphere(1.0, 4).unwrap();
+        let err = 0.01;
+        let d = decimate(&sphere, err).unwrap();
+        facts_ok(&d);
+        assert!(d.triangles().len() < sphere.triangles().len());
+        for p in d.positions() {
+            let r = p.length();
+            assert!((r - 1.0).abs() < 2.0 * err, "radius {r}");
+        }
+        assert_eq!(d.facts().genus, Some(0));
+    }
+
+    #[test]
+    fn a_torus_keeps_its_genus() {
+        let torus = shapes::torus(1.0, 0.3, 64, 24).unwrap();
+        let d = decimate(&torus, 0.02).unwrap();
+        facts_ok(&d);
+        assert_eq!(d.facts().genus, Some(1));
+        assert!(d.triangles().len() < torus.triangles().len());
+    }
+
+    #[test]
+    fn no_error_allowed_leaves_the_mesh_as_it_is() {
+        let sphere = shapes::icosphere(1.0, 2).unwrap();
+        let d = decimate(&sphere, 0.0).unwrap();
+        assert_eq!(d.triangles(), sphere.triangles());
+    }
+}
