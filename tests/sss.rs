@@ -2,7 +2,7 @@
 //! Figure 4, handles, robustness to noise and deformation (Table 2), and invariance.
 
 use glam::{DQuat, DVec3};
-use sssrig::mesh::Mesh;
+use sssrig::mesh::{perturb, Mesh};
 use sssrig::shapes;
 use sssrig::skeleton::compare::distances;
 use sssrig::skeleton::{Method, Skeleton};
@@ -62,46 +62,14 @@ fn the_torus_gets_a_cycle() {
         .all(|&p| r.decomposition.parts[p].genus == 0));
 }
 
-/// Area-weighted vertex normals.
-fn normals(m: &Mesh) -> Vec<DVec3> {
-    let mut n = vec![DVec3::ZERO; m.positions().len()];
-    for t in 0..m.triangles().len() {
-        let [a, b, c] = m.corners(t);
-        let f = (b - a).cross(c - a);
-        m.triangles()[t].iter().for_each(|&v| n[v as usize] += f);
-    }
-    n.into_iter().map(|v| v.normalize_or_zero()).collect()
-}
-
-/// A deterministic generator of numbers in [-1, 1].
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
-
 #[test]
 #[ignore = "open in issue 4: 0.5% noise changes the cut order, D_O² > 0"]
 fn noise_does_not_change_the_topology() {
     let base = shapes::stick_figure();
     let r0 = run(&base, &SssOptions::default());
     let amplitude = 0.005 * base.bbox().diagonal();
-    let n = normals(&base);
     for seed in [1u64, 2, 3] {
-        let mut rng = Lcg(seed);
-        let moved = base
-            .positions()
-            .iter()
-            .zip(&n)
-            .map(|(&p, &v)| p + v * (amplitude * rng.next()))
-            .collect();
-        let noisy = Mesh::new(moved, base.triangles().to_vec()).unwrap();
+        let noisy = perturb::noisy(&base, amplitude, &mut perturb::Lcg(seed)).unwrap();
         let r1 = run(&noisy, &SssOptions::default());
         let d = distances(r0.skeleton(), r1.skeleton());
         assert_eq!(d.d_o2, 0, "seed {seed}: D_O = {}, D_O² = {}", d.d_o, d.d_o2);
@@ -191,11 +159,7 @@ fn rigid_motion_and_scale_move_the_skeleton_with_the_mesh() {
     let r = DQuat::from_euler(glam::EulerRot::XYZ, 0.7, 0.2, -1.3);
     let (s, t) = (0.37, DVec3::new(-3.0, 12.0, 0.5));
     let motion = |p: DVec3| r * p * s + t;
-    let moved = Mesh::new(
-        base.positions().iter().map(|&p| motion(p)).collect(),
-        base.triangles().to_vec(),
-    )
-    .unwrap();
+    let moved = perturb::mapped(&base, motion).unwrap();
     let r1 = run(&moved, &SssOptions::default());
     let (a, b) = (r0.skeleton(), r1.skeleton());
     assert_eq!(a.joints.len(), b.joints.len(), "joints");

@@ -7,6 +7,7 @@ pub mod geometry;
 pub mod isosurface;
 pub mod nearest;
 pub mod pca;
+pub mod perturb;
 pub mod proxy;
 pub mod topology;
 pub mod weld;
