@@ -308,7 +308,7 @@ def speed_table(rows):
         same = r.get("sssrig_closed", r["sssrig"] if "seconds" in c else None)
         out.append(f"| {r['mesh']} | {r['triangles']} | {secs(r, 'sssrig', 'rig_s')} "
                    f"| {secs(r, 'decompose', 'seconds')} | {secs(r, 'coacd', 'seconds')} "
-                   f"| {fmt(q['coacd_vs_decompose'], 0)} "
+                   f"| {fmt(q['coacd_vs_decompose'], 1)} "
                    f"| {secs(r['sssrig'], 'stages_s', 'weights')} | {secs(r, 'heat', 'heat_s')} "
                    f"| {fmt(q['heat_vs_weights'], 1)} | {secs(r, 'cgal', 'seconds')} | {cmesh} "
                    f"| {fmt(q['cgal_vs_rig'])} | {secs({'x': same}, 'x', 'rig_s') if same else '–'} "
