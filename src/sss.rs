@@ -77,6 +77,7 @@ impl SssResult {
 
 /// Runs SSS on the roots of `d` (Algorithm 4.2 with the chosen extraction and measure).
 pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
+    d.min_piece = opts.min_link * d.diagonal;
     let total: f64 = d
         .parts
         .iter()

@@ -21,7 +21,6 @@ fn max_degree(s: &Skeleton) -> usize {
 }
 
 #[test]
-#[ignore = "open in issue 4: the feet grow extra leaves (6 to 9, not 5)"]
 fn the_stick_figure_has_a_leaf_per_limb_and_one_for_the_head() {
     let r = run(&shapes::stick_figure(), &SssOptions::default());
     let s = r.skeleton();
@@ -152,7 +151,6 @@ fn sample(name: &str) -> std::path::PathBuf {
 }
 
 #[test]
-#[ignore = "open in issue 4: rotation changes the cut order on the stick figure's near-ties"]
 fn rigid_motion_and_scale_move_the_skeleton_with_the_mesh() {
     let base = shapes::stick_figure();
     let r0 = run(&base, &SssOptions::default());

@@ -13,7 +13,7 @@
 
 use super::component::Component;
 use crate::error::{Error, Result};
-use crate::hull::{convex_hull, Hull};
+use crate::hull::{convex_hull, convex_hull_estimate, Hull};
 use crate::mesh::geometry::outward_planes;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -157,7 +157,7 @@ pub fn probe_concavity(
     probe: usize,
     normal: Option<DVec3>,
 ) -> Result<(f64, f64)> {
-    let hull = convex_hull(points)?;
+    let hull = convex_hull_estimate(points)?;
     let at = match normal {
         Some(n) => exit_distance(&facet_planes(&hull), points[probe], n),
         None => hull.surface_distance(points[probe]),

@@ -385,9 +385,16 @@ fn assess(search: &Search, plane: Plane, sample: &[u32], score: bool) -> Option<
 
 /// The volume of each virtual piece, by label: the divergence theorem over its triangles (a
 /// triangle crossing the cut goes to the piece of its first corner) with the reference point on the
-/// cut plane, so the caps contribute nothing. Enough to tell slivers from parts.
+/// cut plane, so the caps contribute nothing. Enough to tell slivers from parts. The reference is
+/// the mean of the crossing points: the error of a crossing triangle grows with its distance from
+/// the reference, and a point such as the plane's foot from the origin would make the estimate
+/// change when the model is moved.
 fn piece_volumes(c: &Component, labels: &[u32], s: &Section) -> Vec<(u32, f64)> {
-    let o = s.plane.normal * s.plane.offset;
+    let o = if s.points.is_empty() {
+        s.plane.normal * s.plane.offset
+    } else {
+        s.points.iter().copied().sum::<DVec3>() / s.points.len() as f64
+    };
     let mut by_label: Vec<(u32, f64)> = Vec::new();
     for t in &c.triangles {
         let [a, b, d] = t.map(|v| c.positions[v as usize] - o);

@@ -50,6 +50,9 @@ pub struct Decomposition {
     pub diagonal: f64,
     /// Vertex count of the solid (origins of components index it).
     pub solid_vertices: usize,
+    /// Cuts that would leave a piece whose oriented diagonal is shorter than this are not made
+    /// (SSS sets its minimum link length: such a crumb could not hold a bone). 0 by default.
+    pub min_piece: f64,
 }
 
 impl Decomposition {
@@ -65,6 +68,7 @@ impl Decomposition {
             opening_planes: Vec::new(),
             diagonal,
             solid_vertices,
+            min_piece: 0.0,
         };
         for c in roots {
             d.push(c, None)?;
@@ -136,14 +140,21 @@ impl Decomposition {
         };
         for (goal, knot, knot_normal, exhaustive) in goals {
             let s = search(goal, knot, knot_normal, m.concavity);
-            let (list, all) = candidates(&s, Scan::Narrowest);
-            if let Some(found) = first_cut(&s, list, opening) {
+            // A handle or a ring is cut only where the cut opens or separates it; when no plane
+            // does, the knot is resolved instead (the next goal).
+            let scan = if goal == Goal::Resolve {
+                Scan::Narrowest
+            } else {
+                Scan::GoodOnly
+            };
+            let (list, all) = candidates(&s, scan);
+            if let Some(found) = first_cut(&s, list, opening, self.min_piece) {
                 return self.adopt(i, found.0, opening, found.1).map(Some);
             }
             // The narrowest good cuts could not be made: the best of every plane, then.
             if exhaustive && !all {
                 let list = candidates(&s, Scan::Exhaustive).0;
-                if let Some(found) = first_cut(&s, list, opening) {
+                if let Some(found) = first_cut(&s, list, opening, self.min_piece) {
                     return self.adopt(i, found.0, opening, found.1).map(Some);
                 }
             }
@@ -153,7 +164,12 @@ impl Decomposition {
         // being cut where it can be.
         for (knot, concavity) in other_knots(c, m.knot_vertex, m.concavity)? {
             let s = search(Goal::Resolve, knot, None, concavity);
-            if let Some(found) = first_cut(&s, candidates(&s, Scan::GoodOnly).0, opening) {
+            if let Some(found) = first_cut(
+                &s,
+                candidates(&s, Scan::GoodOnly).0,
+                opening,
+                self.min_piece,
+            ) {
                 return self.adopt(i, found.0, opening, found.1).map(Some);
             }
         }
@@ -295,12 +311,13 @@ pub fn acd(d: &mut Decomposition, opts: &AcdOptions) -> Result<()> {
     }
 }
 
-/// The first of the best 8 `candidates` of `search` that can be cut and leaves no sliver: its
-/// plane and pieces.
+/// The first of the best 8 `candidates` of `search` that can be cut and leaves no sliver and no
+/// piece shorter than `min_piece`: its plane and pieces.
 fn first_cut(
     search: &Search,
     candidates: Vec<Candidate>,
     opening: u32,
+    min_piece: f64,
 ) -> Option<(Plane, Vec<Component>)> {
     for cand in candidates.into_iter().take(8) {
         let Ok(pieces) = cut(
@@ -315,7 +332,11 @@ fn first_cut(
         let sliver = pieces
             .iter()
             .any(|p| p.volume() < 0.25 * cand.area.powf(1.5));
-        if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= 0.25) {
+        let crumb = min_piece > 0.0
+            && pieces
+                .iter()
+                .any(|p| crate::mesh::pca::oriented_diagonal(&p.positions) < min_piece);
+        if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= 0.25) || crumb {
             continue;
         }
         return Some((cand.section.plane, pieces));

@@ -117,6 +117,27 @@ pub struct Hull {
 /// cases). Errors: no points ([`Error::InvalidInput`]); a non-finite coordinate or one beyond 1e150
 /// ([`Error::BadGeometry`]); every attempt of parry failing ([`Error::Internal`], not expected).
 pub fn convex_hull(points: &[DVec3]) -> Result<Hull> {
+    hull_of(points, Check::Full)
+}
+
+/// [`convex_hull`] without the final check that every input point lies inside the result (about
+/// a fifth of the time). For estimates, such as scoring many candidate cuts, where a rare bad hull
+/// costs a worse choice and not a wrong result; the hulls that results are made of use
+/// [`convex_hull`].
+pub fn convex_hull_estimate(points: &[DVec3]) -> Result<Hull> {
+    hull_of(points, Check::ShapeOnly)
+}
+
+/// How much of a solid hull is checked before it is accepted.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Check {
+    /// Closed, convex, unfolded, positive volume, and holding every input point.
+    Full,
+    /// All but holding every input point.
+    ShapeOnly,
+}
+
+fn hull_of(points: &[DVec3], check: Check) -> Result<Hull> {
     check_input(points)?;
     let frame = Frame::of(points);
     let max_abs = points
@@ -133,7 +154,7 @@ pub fn convex_hull(points: &[DVec3]) -> Result<Hull> {
     if frame.range[2] <= FLAT_RATIO * size {
         return Ok(Hull::flat(points, &frame, rounding));
     }
-    Hull::solid(points, &frame, rounding)
+    Hull::solid(points, &frame, rounding, check)
 }
 
 fn check_input(points: &[DVec3]) -> Result<()> {
@@ -214,7 +235,7 @@ impl Hull {
         }
     }
 
-    fn solid(points: &[DVec3], frame: &Frame, rounding: f64) -> Result<Hull> {
+    fn solid(points: &[DVec3], frame: &Frame, rounding: f64, check: Check) -> Result<Hull> {
         let prepared = solid::Prepared::new(points, frame);
         let survivors: Vec<DVec3> = prepared
             .survivors
@@ -233,10 +254,10 @@ impl Hull {
             };
             let tol = (SOLID_TOLERANCE + method.displacement()) * frame.size() + rounding;
             let hull = Hull::from_candidate(points, candidate, kind, tol, frame);
-            match hull
-                .check_solid()
-                .and_then(|()| hull.check_contains(&survivors))
-            {
+            match hull.check_solid().and_then(|()| match check {
+                Check::Full => hull.check_contains(&survivors),
+                Check::ShapeOnly => Ok(()),
+            }) {
                 Ok(()) => return Ok(hull),
                 Err(e) => failures.push(format!("{method:?}: {e}")),
             }
