@@ -17,7 +17,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 /// Vertices sampled per component to score candidate cuts.
-const SAMPLE: usize = 1500;
+const SAMPLE: usize = 800;
 
 /// The knot counts as resolved when its concavity in its new piece is at most this share of what
 /// it was.

@@ -85,7 +85,7 @@ impl Section {
                 points.push(crossing(a, b, sa, sb));
             }
         }
-        let loops = chain_loops(c, edges, &edge_point, points.len())?;
+        let loops = chain_loops(edges, &edge_point, points.len())?;
         let mut point_loop = vec![NONE; points.len()];
         for (l, lp) in loops.iter().enumerate() {
             lp.iter().for_each(|&p| point_loop[p as usize] = l as u32);
@@ -154,12 +154,7 @@ fn nudge(c: &Component, mut plane: Plane, eps: f64) -> Plane {
 
 /// Links the segments the plane cuts in each crossed triangle into closed loops. On a closed
 /// manifold every crossing point has exactly two segments.
-fn chain_loops(
-    c: &Component,
-    edges: &Edges,
-    edge_point: &[u32],
-    n: usize,
-) -> Result<Vec<Vec<u32>>> {
+fn chain_loops(edges: &Edges, edge_point: &[u32], n: usize) -> Result<Vec<Vec<u32>>> {
     let mut next = vec![[NONE; 2]; n];
     let mut link = |a: u32, b: u32| -> Result<()> {
         for (x, y) in [(a, b), (b, a)] {
@@ -175,14 +170,18 @@ fn chain_loops(
         }
         Ok(())
     };
-    for t in 0..c.triangles.len() {
-        let crossings: Vec<u32> = edges.triangle_edges[t]
-            .iter()
-            .map(|&e| edge_point[e as usize])
-            .filter(|&p| p != NONE)
-            .collect();
-        if let [a, b] = crossings[..] {
-            link(a, b)?;
+    for sides in &edges.triangle_edges {
+        let mut crossings = [NONE; 3];
+        let mut count = 0;
+        for &e in sides {
+            let p = edge_point[e as usize];
+            if p != NONE {
+                crossings[count] = p;
+                count += 1;
+            }
+        }
+        if count == 2 {
+            link(crossings[0], crossings[1])?;
         }
     }
     let mut seen = vec![false; n];

@@ -121,6 +121,9 @@ struct State {
     around: Vec<Vec<u32>>,
     quadric: Vec<Quadric>,
     version: Vec<u32>,
+    /// Scratch marks for the link condition, and the last stamp used.
+    mark: Vec<u32>,
+    stamp: u32,
 }
 
 type Entry = Reverse<(u64, u32, u32, u32, u32)>;
@@ -148,6 +151,8 @@ impl State {
             around,
             quadric,
             version: vec![0; n],
+            mark: vec![0; n],
+            stamp: 0,
         }
     }
 
@@ -201,15 +206,33 @@ impl State {
         n
     }
 
-    fn can_collapse(&self, a: u32, b: u32, p: DVec3) -> bool {
-        let (na, nb) = (self.neighbours(a), self.neighbours(b));
-        let shared: Vec<u32> = na
-            .iter()
-            .copied()
-            .filter(|w| nb.binary_search(w).is_ok())
-            .collect();
+    fn can_collapse(&mut self, a: u32, b: u32, p: DVec3) -> bool {
+        // The link condition, counted with stamps: mark b's neighbours, then count a's distinct
+        // neighbours that carry the mark.
+        self.stamp += 2;
+        let (in_b, seen) = (self.stamp, self.stamp + 1);
+        for &t in &self.around[b as usize] {
+            for w in self.triangles[t as usize] {
+                self.mark[w as usize] = in_b;
+            }
+        }
+        let mut shared = [u32::MAX; 2];
+        let mut count = 0;
+        for i in 0..self.around[a as usize].len() {
+            let t = self.around[a as usize][i];
+            for w in self.triangles[t as usize] {
+                if w == a || w == b || self.mark[w as usize] != in_b {
+                    continue;
+                }
+                self.mark[w as usize] = seen;
+                if count < 2 {
+                    shared[count] = w;
+                }
+                count += 1;
+            }
+        }
         // On a closed manifold a vertex has as many neighbours as triangles around it.
-        if shared.len() != 2 || shared.iter().any(|&w| self.around[w as usize].len() <= 3) {
+        if count != 2 || shared.iter().any(|&w| self.around[w as usize].len() <= 3) {
             return false;
         }
         for &t in self.around[a as usize]
