@@ -114,6 +114,10 @@ struct SssArgs {
     /// How a skeleton's quality is measured.
     #[arg(long, value_enum, default_value_t = MeasureArg::Convexity)]
     measure: MeasureArg,
+    /// A component deeper than this (its concavity over the bounding-box diagonal) is cut even
+    /// when its error is within τ, so thin limbs and tails get bones; 0 leaves only τ (the paper).
+    #[arg(long, default_value_t = 0.03)]
+    max_concavity: f64,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -144,6 +148,7 @@ impl SssArgs {
                 MeasureArg::Centeredness => QualityMeasure::Centeredness,
                 MeasureArg::Penetration => QualityMeasure::Penetration,
             },
+            max_concavity: self.max_concavity,
             ..Default::default()
         }
     }

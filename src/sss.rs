@@ -31,6 +31,10 @@ pub struct SssOptions {
     pub max_parts: usize,
     /// Parts smaller than this fraction of the solid's volume are accepted as they are.
     pub min_volume: f64,
+    /// A part whose concavity (§3: its deepest vertex's distance to its hull) exceeds this fraction
+    /// of the solid's diagonal is cut even when Err(C, S) ≤ τ: a thin limb or a tail adds little
+    /// hull volume, so the convexity alone lets it through. 0 turns the bound off (the paper's rule).
+    pub max_concavity: f64,
 }
 
 impl Default for SssOptions {
@@ -43,6 +47,7 @@ impl Default for SssOptions {
             weights: MatchWeights::default(),
             max_parts: 96,
             min_volume: 2e-4,
+            max_concavity: 0.03,
         }
     }
 }
@@ -77,6 +82,13 @@ impl SssResult {
 
 /// Runs SSS on the roots of `d` (Algorithm 4.2 with the chosen extraction and measure).
 pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
+    let finite = |x: f64| x.is_finite() && x >= 0.0;
+    if !(finite(opts.tau) && finite(opts.max_concavity) && finite(opts.min_link)) {
+        return Err(crate::error::Error::InvalidInput(format!(
+            "τ, the concavity bound and the minimum link must be finite and not negative, got {}, {} and {}",
+            opts.tau, opts.max_concavity, opts.min_link
+        )));
+    }
     d.min_piece = opts.min_link * d.diagonal;
     let total: f64 = d
         .parts
@@ -110,7 +122,8 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
                 < opts.min_link * d.diagonal;
             let small = part.measure.volume < opts.min_volume * total || short;
             let closed_up = part.genus == 0 && !d.has_self_opening(p);
-            let acceptable = (err <= opts.tau && closed_up) || small;
+            let deep = opts.max_concavity > 0.0 && d.relative_concavity(p) > opts.max_concavity;
+            let acceptable = (err <= opts.tau && closed_up && !deep) || small;
             let room = d.leaves().len() < opts.max_parts;
             if done[p] || acceptable || !room {
                 done[p] = true;

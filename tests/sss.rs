@@ -239,3 +239,26 @@ fn every_sample_gives_one_connected_skeleton_per_solid_with_joints_inside() {
         );
     }
 }
+
+#[test]
+fn options_out_of_range_are_refused() {
+    let cube = shapes::cube();
+    let s = solid(&cube, &Default::default()).unwrap();
+    for opts in [
+        SssOptions {
+            tau: -0.1,
+            ..Default::default()
+        },
+        SssOptions {
+            max_concavity: f64::NAN,
+            ..Default::default()
+        },
+        SssOptions {
+            min_link: f64::INFINITY,
+            ..Default::default()
+        },
+    ] {
+        let e = sss(s.decomposition(cube.size()).unwrap(), &opts).unwrap_err();
+        assert!(e.to_string().contains("finite"), "{e}");
+    }
+}
