@@ -62,7 +62,7 @@ fn the_torus_gets_a_cycle() {
 }
 
 #[test]
-#[ignore = "open in issue 4: 0.5% noise changes the cut order, D_O² > 0"]
+#[ignore = "open in issue 4: 0.5% noise leaves the arms about 70% convex, so they are cut into pieces (D_O² ≈ 20)"]
 fn noise_does_not_change_the_topology() {
     let base = shapes::stick_figure();
     let r0 = run(&base, &SssOptions::default());
@@ -76,7 +76,7 @@ fn noise_does_not_change_the_topology() {
 }
 
 #[test]
-#[ignore = "open in issue 4: posing the arms changes the decomposition, D_O² > 0"]
+#[ignore = "open in issue 4: posing the arms changes which parts are cut (D_O² = 4)"]
 fn a_posed_copy_has_the_same_topology() {
     let model = sssrig::Model::load(&sample("stick_figure")).unwrap();
     let rigged = sssrig::rig::build::auto_rig(&model, &Default::default()).unwrap();

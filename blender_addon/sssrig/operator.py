@@ -52,6 +52,10 @@ class SSSRIG_OT_auto_rig(bpy.types.Operator):
         items=[("convexity", "Convexity", "How far the component is from its convex hull"),
                ("centeredness", "Centeredness", "How far the skeleton is from the component's middle"),
                ("penetration", "Penetration", "How much of the skeleton leaves the component")])
+    max_concavity: FloatProperty(
+        name="Maximum Concavity", default=0.03, min=0.0, soft_max=0.5, precision=3,
+        description="Cut a component whose deepest pocket is more than this fraction of the "
+                    "bounding-box diagonal, even within Tau, so thin limbs get bones (0: Tau alone)")
     min_bone_length: FloatProperty(
         name="Minimum Bone Length", default=0.03, min=0.0, soft_max=0.5, precision=3,
         description="Merge joints closer than this fraction of the bounding-box diagonal")
@@ -64,7 +68,8 @@ class SSSRIG_OT_auto_rig(bpy.types.Operator):
         return context.mode == "OBJECT" and bool(_mesh_targets(context))
 
     def params(self):
-        return cli.Params(self.tau, self.method, self.measure, self.min_bone_length, self.max_influences)
+        return cli.Params(self.tau, self.method, self.measure, self.min_bone_length, self.max_influences,
+                          self.max_concavity)
 
     # -- the steps shared by execute and modal --------------------------------------------------
 
