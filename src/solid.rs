@@ -91,8 +91,8 @@ pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
         }
     }
     let proxy = watertight_proxy(mesh, &opts.proxy)?;
-    let voxel = mesh.bbox().max - mesh.bbox().min;
-    let voxel = voxel.max_element() / opts.proxy.resolution as f64;
+    let bbox = mesh.bbox();
+    let voxel = (bbox.max - bbox.min).max_element() / opts.proxy.resolution as f64;
     let proxy = decimate(&proxy, opts.simplify * voxel)?;
     finish(
         proxy,

@@ -116,16 +116,20 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
             let part = &d.parts[p];
             let err = quality::error(opts.measure, &part.component, &part.measure, &locals[&p]);
             errors[p] = err;
+            if done[p] {
+                next.push(p);
+                continue;
+            }
             // A part shorter than a link cannot hold a bone of its own: cutting it would only
             // cluster joints (a foot, a sliver at a crotch, a piece of a thin arm).
-            let short = crate::mesh::pca::oriented_diagonal(&part.component.positions)
-                < opts.min_link * d.diagonal;
+            let short =
+                crate::mesh::pca::oriented_diagonal(&part.component.positions) < d.min_piece;
             let small = part.measure.volume < opts.min_volume * total || short;
             let closed_up = part.genus == 0 && !d.has_self_opening(p);
             let deep = opts.max_concavity > 0.0 && d.relative_concavity(p) > opts.max_concavity;
             let acceptable = (err <= opts.tau && closed_up && !deep) || small;
             let room = d.leaves().len() < opts.max_parts;
-            if done[p] || acceptable || !room {
+            if acceptable || !room {
                 done[p] = true;
                 next.push(p);
                 continue;

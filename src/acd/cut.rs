@@ -151,9 +151,12 @@ impl<'a> Work<'a> {
         let hair = 1e-9 * extent;
         let mut kept: Vec<u32> = Vec::with_capacity(flat.len());
         let mut holes = Vec::new();
+        let lengths: Vec<u32> = loops
+            .iter()
+            .map(|&l| self.s.loops[l].len() as u32)
+            .collect();
         let mut start = 0u32;
-        for &l in loops {
-            let len = self.s.loops[l].len() as u32;
+        for &len in &lengths {
             let first = kept.len();
             for i in start..start + len {
                 let q = DVec2::from_array(flat[i as usize]);
@@ -174,10 +177,6 @@ impl<'a> Work<'a> {
         let mut tris: Vec<u32> = Vec::new();
         earcut::Earcut::new().earcut(kept.iter().map(|&i| flat[i as usize]), &holes, &mut tris);
         tris.iter_mut().for_each(|i| *i = kept[*i as usize]);
-        let lengths: Vec<u32> = loops
-            .iter()
-            .map(|&l| self.s.loops[l].len() as u32)
-            .collect();
         let tris = restore_dropped(tris, &lengths);
         let two_d = |i: u32| DVec2::from_array(flat[i as usize]);
         let covered: f64 = tris

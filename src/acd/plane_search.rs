@@ -25,7 +25,7 @@ const RESOLVED: f64 = 0.5;
 
 /// A piece whose volume is below this multiple of (cut area)^1.5 is a sliver shaved off the
 /// surface, not a part: a limb of radius r and length L has L/(√π r).
-const MIN_BULK: f64 = 0.25;
+pub(super) const MIN_BULK: f64 = 0.25;
 
 /// A scored candidate cut.
 #[derive(Clone, Debug)]

@@ -5,7 +5,7 @@
 use super::component::{Component, NO_ORIGIN};
 use super::cut::cut;
 use super::measure::{measure, Measure};
-use super::plane_search::{candidates, Candidate, Goal, Scan, Search};
+use super::plane_search::{candidates, Candidate, Goal, Scan, Search, MIN_BULK};
 use super::section::Plane;
 use crate::error::{Error, Result};
 use crate::mesh::topology;
@@ -110,25 +110,28 @@ impl Decomposition {
         if !self.parts[i].children.is_empty() {
             return Err(Error::Internal(format!("part {i} is already split")));
         }
+        let opening = self.opening_planes.len() as u32;
+        match self.find_cut(i, opening)? {
+            Some((plane, pieces)) => self.adopt(i, plane, opening, pieces).map(Some),
+            None => Ok(None),
+        }
+    }
+
+    /// The cut of part `i` and its pieces (caps tagged `opening`), if one can be made. A handle is
+    /// opened, an opened ring separated, where a cut does that; otherwise (and for any other part)
+    /// the knot is resolved, by the best cut there is; failing that, the next deepest pockets.
+    fn find_cut(&self, i: usize, opening: u32) -> Result<Option<(Plane, Vec<Component>)>> {
         let c = &self.parts[i].component;
         let edges = topology::edges(&c.triangles);
         let eps = 1e-9 * self.diagonal;
-        let opening = self.opening_planes.len() as u32;
         let m = self.parts[i].measure;
-        // A handle is opened, an opened ring separated, if such a cut exists; otherwise (and for
-        // any other part) the knot is resolved, by the best cut there is.
         let mut goals = Vec::with_capacity(2);
         if self.parts[i].genus > 0 {
-            goals.push((Goal::OpenHandle, m.knot_vertex, m.knot_normal, false));
+            goals.push((Goal::OpenHandle, m.knot_vertex, m.knot_normal));
         } else if let Some((a, b)) = self.self_opening(i) {
-            goals.push((
-                Goal::Separate { a, b },
-                self.farthest_from_caps(i),
-                None,
-                false,
-            ));
+            goals.push((Goal::Separate { a, b }, self.farthest_from_caps(i), None));
         }
-        goals.push((Goal::Resolve, m.knot_vertex, m.knot_normal, true));
+        goals.push((Goal::Resolve, m.knot_vertex, m.knot_normal));
         let search = |goal, knot, knot_normal, concavity| Search {
             component: c,
             edges: &edges,
@@ -138,24 +141,25 @@ impl Decomposition {
             goal,
             eps,
         };
-        for (goal, knot, knot_normal, exhaustive) in goals {
+        let first = |s: &Search, scan| first_cut(s, candidates(s, scan).0, opening, self.min_piece);
+        for (goal, knot, knot_normal) in goals {
             let s = search(goal, knot, knot_normal, m.concavity);
-            // A handle or a ring is cut only where the cut opens or separates it; when no plane
-            // does, the knot is resolved instead (the next goal).
-            let scan = if goal == Goal::Resolve {
-                Scan::Narrowest
-            } else {
-                Scan::GoodOnly
-            };
-            let (list, all) = candidates(&s, scan);
+            if goal != Goal::Resolve {
+                // A handle or a ring is cut only where the cut opens or separates it; when no
+                // plane does, the knot is resolved instead (the next goal).
+                if let Some(found) = first(&s, Scan::GoodOnly) {
+                    return Ok(Some(found));
+                }
+                continue;
+            }
+            let (list, all) = candidates(&s, Scan::Narrowest);
             if let Some(found) = first_cut(&s, list, opening, self.min_piece) {
-                return self.adopt(i, found.0, opening, found.1).map(Some);
+                return Ok(Some(found));
             }
             // The narrowest good cuts could not be made: the best of every plane, then.
-            if exhaustive && !all {
-                let list = candidates(&s, Scan::Exhaustive).0;
-                if let Some(found) = first_cut(&s, list, opening, self.min_piece) {
-                    return self.adopt(i, found.0, opening, found.1).map(Some);
+            if !all {
+                if let Some(found) = first(&s, Scan::Exhaustive) {
+                    return Ok(Some(found));
                 }
             }
         }
@@ -163,14 +167,11 @@ impl Decomposition {
         // that no plane can resolve (a crease between two bulges) must not keep the part from
         // being cut where it can be.
         for (knot, concavity) in other_knots(c, m.knot_vertex, m.concavity)? {
-            let s = search(Goal::Resolve, knot, None, concavity);
-            if let Some(found) = first_cut(
-                &s,
-                candidates(&s, Scan::GoodOnly).0,
-                opening,
-                self.min_piece,
+            if let Some(found) = first(
+                &search(Goal::Resolve, knot, None, concavity),
+                Scan::GoodOnly,
             ) {
-                return self.adopt(i, found.0, opening, found.1).map(Some);
+                return Ok(Some(found));
             }
         }
         Ok(None)
@@ -331,12 +332,12 @@ fn first_cut(
         };
         let sliver = pieces
             .iter()
-            .any(|p| p.volume() < 0.25 * cand.area.powf(1.5));
+            .any(|p| p.volume() < MIN_BULK * cand.area.powf(1.5));
         let crumb = min_piece > 0.0
             && pieces
                 .iter()
                 .any(|p| crate::mesh::pca::oriented_diagonal(&p.positions) < min_piece);
-        if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= 0.25) || crumb {
+        if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= MIN_BULK) || crumb {
             continue;
         }
         return Some((cand.section.plane, pieces));
