@@ -2,7 +2,8 @@
 //! (`sssrig::skeleton::compare`) between the skeleton of a model and the skeleton of
 //!
 //! - **noise**: a copy with every vertex moved along its normal by up to 0.5% of the bounding-box
-//!   diagonal (uniform in ±0.5%);
+//!   diagonal (uniform in ±0.5%); and the same copy skeletonized with the surface filter on
+//!   (`--denoise`), against the original at the defaults;
 //! - **pose**: a copy with every joint of a skin turned about a random axis by up to ±15° (uniform),
 //!   the mesh moved by linear blend skinning;
 //! - **motion**: a copy rotated about a random axis, scaled by 0.5 to 2 and moved;
@@ -170,16 +171,19 @@ fn stem(p: &Path) -> String {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Kind {
     Noise,
+    /// The noisy copy's skeleton made with the surface filter on (`--denoise`).
+    NoiseFiltered,
     Pose,
     Motion,
 }
 
 impl Kind {
-    const ALL: [Kind; 3] = [Kind::Noise, Kind::Pose, Kind::Motion];
+    const ALL: [Kind; 4] = [Kind::Noise, Kind::NoiseFiltered, Kind::Pose, Kind::Motion];
 
     fn name(self) -> &'static str {
         match self {
             Kind::Noise => "noise 0.5% along normals",
+            Kind::NoiseFiltered => "the same noise, --denoise",
             Kind::Pose => "posed ±15° per joint",
             Kind::Motion => "rotated and scaled",
         }
@@ -269,7 +273,7 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
         for seed in 1..=seeds {
             let mut rng = Lcg(seed);
             let (base, copied) = match copy {
-                Kind::Noise => (
+                Kind::Noise | Kind::NoiseFiltered => (
                     &original,
                     perturb::noisy(&model.mesh, NOISE * diagonal, &mut rng),
                 ),
@@ -279,7 +283,8 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
             if let (Kind::Pose, Ok(c)) = (copy, &copied) {
                 moves.push(mean_move(&posing.mesh, c) / diagonal);
             }
-            match copied.and_then(|c| skeleton(&c)) {
+            let filter = (copy == Kind::NoiseFiltered).then(Default::default);
+            match copied.and_then(|c| skeleton_with(&c, filter)) {
                 Ok(s) => {
                     let d = distances(base, &s);
                     row.d.push((d.d_o, d.d_o2));
@@ -302,7 +307,19 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
 
 /// SSS's skeleton of `mesh` with the default options (as `sssrig skeleton` makes it).
 fn skeleton(mesh: &Mesh) -> sssrig::Result<Skeleton> {
-    let solid = sssrig::solid::solid(mesh, &Default::default())?;
+    skeleton_with(mesh, None)
+}
+
+/// The same with the surface filter `denoise` (`sssrig skeleton --denoise`).
+fn skeleton_with(
+    mesh: &Mesh,
+    denoise: Option<sssrig::mesh::denoise::DenoiseOptions>,
+) -> sssrig::Result<Skeleton> {
+    let opts = sssrig::solid::SolidOptions {
+        denoise,
+        ..Default::default()
+    };
+    let solid = sssrig::solid::solid(mesh, &opts)?;
     let decomposition = solid.decomposition(mesh.size())?;
     let result = sssrig::sss::sss(decomposition, &Default::default())?;
     Ok(result.skeleton().clone())

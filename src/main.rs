@@ -118,6 +118,9 @@ struct SssArgs {
     /// when its error is within τ, so thin limbs and tails get bones; 0 leaves only τ (the paper).
     #[arg(long, default_value_t = 0.03)]
     max_concavity: f64,
+    /// Filter surface noise out before the decomposition (for scans; sharp edges are kept).
+    #[arg(long)]
+    denoise: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -149,6 +152,13 @@ impl SssArgs {
                 MeasureArg::Penetration => QualityMeasure::Penetration,
             },
             max_concavity: self.max_concavity,
+            ..Default::default()
+        }
+    }
+
+    fn solid_options(&self) -> sssrig::solid::SolidOptions {
+        sssrig::solid::SolidOptions {
+            denoise: self.denoise.then(Default::default),
             ..Default::default()
         }
     }
@@ -260,6 +270,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 weights_json,
                 options: RigOptions {
                     sss: sss.options(),
+                    solid: sss.solid_options(),
                     min_bone_length,
                     max_influences: max_influences as usize,
                     ..Default::default()
@@ -370,7 +381,7 @@ fn skeleton(
     talk: Talk,
 ) -> anyhow::Result<()> {
     let model = load(input, talk)?;
-    let solid = sssrig::solid::solid(&model.mesh, &Default::default())
+    let solid = sssrig::solid::solid(&model.mesh, &sss.solid_options())
         .with_context(|| format!("{}", input.display()))?;
     let d = solid.decomposition(model.mesh.size())?;
     let result =

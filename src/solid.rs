@@ -7,6 +7,7 @@
 use crate::acd::component::Component;
 use crate::error::Result;
 use crate::mesh::decimate::decimate;
+use crate::mesh::denoise::{denoise, DenoiseOptions};
 use crate::mesh::proxy::{watertight_proxy, ProxyOptions};
 use crate::mesh::{topology, Aabb, Mesh, MeshFacts};
 use glam::DVec3;
@@ -42,6 +43,9 @@ pub struct SolidOptions {
     /// The proxy is simplified ([`decimate`]) while every moved vertex stays within this many
     /// voxels of the planes it replaces; 0 keeps the iso-surface as it is.
     pub simplify: f64,
+    /// The filter that takes surface noise out of a solid made from the input's own surface
+    /// (for scans and other noisy input; `None`, the default, leaves the surface as it is).
+    pub denoise: Option<DenoiseOptions>,
 }
 
 impl Default for SolidOptions {
@@ -51,6 +55,7 @@ impl Default for SolidOptions {
             max_exact_triangles: 60_000,
             proxy: ProxyOptions::default(),
             simplify: 0.25,
+            denoise: None,
         }
     }
 }
@@ -81,12 +86,16 @@ pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
     let facts = mesh.facts();
     let small = mesh.triangles().len() <= opts.max_exact_triangles;
     if small && clean(&facts) && closed_shells_apart(mesh) {
-        return finish(mesh.clone(), SolidKind::Exact, true);
+        return finish(smoothed(mesh, opts)?, SolidKind::Exact, true);
     }
     if small && facts.non_manifold_edges == 0 && facts.orientable {
         if let Some((filled, holes)) = fill_holes(mesh, opts.max_hole * mesh.size()) {
             if clean(&filled.facts()) && closed_shells_apart(&filled) {
-                return finish(filled, SolidKind::HolesFilled { holes }, true);
+                return finish(
+                    smoothed(&filled, opts)?,
+                    SolidKind::HolesFilled { holes },
+                    true,
+                );
             }
         }
     }
@@ -101,6 +110,15 @@ pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
         },
         false,
     )
+}
+
+/// `mesh` with its surface noise filtered out ([`denoise`]) when the options ask for it; the proxy
+/// needs no filter, its voxels are coarser than the noise.
+fn smoothed(mesh: &Mesh, opts: &SolidOptions) -> Result<Mesh> {
+    match &opts.denoise {
+        Some(filter) => Mesh::new(denoise(mesh, filter)?, mesh.triangles().to_vec()),
+        None => Ok(mesh.clone()),
+    }
 }
 
 fn clean(f: &MeshFacts) -> bool {

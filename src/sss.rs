@@ -215,6 +215,8 @@ fn level_skeleton(
         local
     });
     let mut skeleton = skeleton;
-    skeleton.prune_spurs(|p| d.parts[p].component.positions.clone());
+    let surface = |p: usize| d.parts[p].component.positions.clone();
+    skeleton.prune_spurs(surface);
+    skeleton.merge_junctions(surface);
     Ok((skeleton, locals))
 }

@@ -6,11 +6,15 @@ use sssrig::mesh::{perturb, Mesh};
 use sssrig::shapes;
 use sssrig::skeleton::compare::distances;
 use sssrig::skeleton::{Method, Skeleton};
-use sssrig::solid::solid;
+use sssrig::solid::{solid, SolidOptions};
 use sssrig::sss::{sss, SssOptions, SssResult};
 
 fn run(mesh: &Mesh, opts: &SssOptions) -> SssResult {
-    let s = solid(mesh, &Default::default()).expect("solid");
+    run_with(mesh, &SolidOptions::default(), opts)
+}
+
+fn run_with(mesh: &Mesh, solid_opts: &SolidOptions, opts: &SssOptions) -> SssResult {
+    let s = solid(mesh, solid_opts).expect("solid");
     let r = sss(s.decomposition(mesh.size()).expect("decomposition"), opts).expect("sss");
     r.decomposition.validate().expect("valid tree");
     r
@@ -62,21 +66,26 @@ fn the_torus_gets_a_cycle() {
 }
 
 #[test]
-#[ignore = "open in issue 4: 0.5% noise leaves the arms about 70% convex, so they are cut into pieces (D_O² ≈ 20)"]
-fn noise_does_not_change_the_topology() {
+fn noise_does_not_change_the_topology_once_filtered() {
+    // The clean figure at the defaults; each noisy copy as a user rigs a noisy scan, with the
+    // surface filter on (without it, 0.5% noise leaves the arms about 70% convex and they are cut
+    // into link-long pieces: D_O² ≈ 20).
     let base = shapes::stick_figure();
     let r0 = run(&base, &SssOptions::default());
     let amplitude = 0.005 * base.bbox().diagonal();
-    for seed in [1u64, 2, 3] {
+    let filtered = SolidOptions {
+        denoise: Some(Default::default()),
+        ..Default::default()
+    };
+    for seed in [1u64, 2, 3, 4, 5] {
         let noisy = perturb::noisy(&base, amplitude, &mut perturb::Lcg(seed)).unwrap();
-        let r1 = run(&noisy, &SssOptions::default());
+        let r1 = run_with(&noisy, &filtered, &SssOptions::default());
         let d = distances(r0.skeleton(), r1.skeleton());
         assert_eq!(d.d_o2, 0, "seed {seed}: D_O = {}, D_O² = {}", d.d_o, d.d_o2);
     }
 }
 
 #[test]
-#[ignore = "open in issue 4: posing the arms changes which parts are cut (D_O² = 4)"]
 fn a_posed_copy_has_the_same_topology() {
     let model = sssrig::Model::load(&sample("stick_figure")).unwrap();
     let rigged = sssrig::rig::build::auto_rig(&model, &Default::default()).unwrap();

@@ -38,20 +38,21 @@ class Params:
     """The rig command's options, as the redo panel shows them (see `sssrig rig --help`)."""
 
     def __init__(self, tau=0.3, method="principal-axis", measure="convexity", min_bone_length=0.03,
-                 max_influences=4, max_concavity=0.03):
+                 max_influences=4, max_concavity=0.03, denoise=False):
         self.tau = tau
         self.method = method
         self.measure = measure
         self.min_bone_length = min_bone_length
         self.max_influences = max_influences
         self.max_concavity = max_concavity
+        self.denoise = denoise
 
     def args(self):
         """The options as command-line arguments."""
         return ["--tau", _number(self.tau), "--method", self.method, "--measure", self.measure,
                 "--max-concavity", _number(self.max_concavity),
                 "--min-bone-length", _number(self.min_bone_length),
-                "--max-influences", str(int(self.max_influences))]
+                "--max-influences", str(int(self.max_influences))] + (["--denoise"] if self.denoise else [])
 
 
 def _number(x):

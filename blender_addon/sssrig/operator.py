@@ -10,7 +10,7 @@ import time
 import traceback
 
 import bpy
-from bpy.props import EnumProperty, FloatProperty, IntProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from . import build, cli, glb, preferences, rigdata
 
@@ -62,6 +62,9 @@ class SSSRIG_OT_auto_rig(bpy.types.Operator):
     max_influences: IntProperty(
         name="Maximum Influences", default=4, min=1, max=4,
         description="Most bones that move one vertex")
+    denoise: BoolProperty(
+        name="Denoise", default=False,
+        description="Filter surface noise out before the decomposition (for scans; sharp edges are kept)")
 
     @classmethod
     def poll(cls, context):
@@ -69,7 +72,7 @@ class SSSRIG_OT_auto_rig(bpy.types.Operator):
 
     def params(self):
         return cli.Params(self.tau, self.method, self.measure, self.min_bone_length, self.max_influences,
-                          self.max_concavity)
+                          self.max_concavity, self.denoise)
 
     # -- the steps shared by execute and modal --------------------------------------------------
 

@@ -4,6 +4,7 @@
 //! The paper (§3) works on a polyhedron P given by its boundary ∂P; this is ∂P.
 
 pub mod decimate;
+pub mod denoise;
 pub mod geometry;
 pub mod isosurface;
 pub mod nearest;

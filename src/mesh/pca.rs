@@ -54,6 +54,12 @@ pub fn symmetric_eigenvectors(m: DMat3) -> [DVec3; 3] {
 /// The diagonal of the box around `points` aligned with their principal directions: a size that is
 /// the same after any rotation, translation (and scales with uniform scale).
 pub fn oriented_diagonal(points: &[DVec3]) -> f64 {
+    oriented_extents(points).length()
+}
+
+/// The sides of the box around `points` aligned with their principal directions, along the
+/// largest spread first (zero for no points).
+pub fn oriented_extents(points: &[DVec3]) -> DVec3 {
     let axes = principal_axes(points);
     let mut lo = DVec3::INFINITY;
     let mut hi = DVec3::NEG_INFINITY;
@@ -63,9 +69,9 @@ pub fn oriented_diagonal(points: &[DVec3]) -> f64 {
         hi = hi.max(q);
     }
     if lo.is_finite() && hi.is_finite() {
-        (hi - lo).length()
+        hi - lo
     } else {
-        0.0
+        DVec3::ZERO
     }
 }
 

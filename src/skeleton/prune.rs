@@ -1,7 +1,16 @@
-//! Removing spurs: short dead ends of axis points inside one part that the principal-axis rules
-//! leave where a part's axis runs past its openings (a heel behind an ankle, the rim of a pelvis).
-//! A dead end is a spur when its length is less than [`SPUR`] times the part's half-thickness at the
-//! joint it hangs from; dead ends that reach an opening, or are long, are limbs and stay.
+//! Cleaning the assembled graph of what the order of the cuts, not the shape, put there.
+//!
+//! Spurs: short dead ends of axis points inside one part that the principal-axis rules leave where
+//! a part's axis runs past its openings (a heel behind an ankle, the rim of a pelvis). A dead end is
+//! a spur when its length is less than [`SPUR`] times the part's half-thickness at the joint it
+//! hangs from; dead ends that reach an opening, or are long, are limbs and stay.
+//!
+//! Split junctions: where three or more limbs meet one part (a chest), the Appendix A matching
+//! puts their openings on axis points of its own choosing, and a small change of the shape decides
+//! whether they join at one branch joint or at two a little apart. Two branch joints of one part
+//! closer to each other, along the graph, than the part is thick (the smallest side of its
+//! principal box) lie in one junction of the shape and become one joint, so the graph's topology
+//! follows the shape (the robustness test of the paper's §5, Table 2, counts branch joints).
 
 use super::{NodeKind, Skeleton};
 use glam::DVec3;
@@ -21,6 +30,77 @@ impl Skeleton {
         }
     }
 
+    /// Merges split junctions (see the module documentation) into one joint at their midpoint;
+    /// `surface(part)` gives the vertices of a part. A merge that would close or open a cycle is
+    /// not made.
+    pub fn merge_junctions(&mut self, surface: impl Fn(usize) -> Vec<DVec3>) {
+        let mut skip = Vec::new();
+        loop {
+            let Some((a, chain, b)) = self.find_split_junction(&surface, &skip) else {
+                return;
+            };
+            let mut merged = self.clone();
+            merged.contract(a, &chain, b);
+            if merged.cycles() == self.cycles() {
+                *self = merged;
+            } else {
+                skip.push((a.min(b), a.max(b)));
+            }
+        }
+    }
+
+    /// Two branch nodes `a` and `b` of one part joined by a chain of degree-2 nodes of that part
+    /// (`chain`, from `a`'s side) shorter than the part's thickness.
+    fn find_split_junction(
+        &self,
+        surface: &impl Fn(usize) -> Vec<DVec3>,
+        skip: &[(usize, usize)],
+    ) -> Option<(usize, Vec<usize>, usize)> {
+        let adjacency = self.adjacency();
+        for a in (0..self.joints.len()).filter(|&v| adjacency[v].len() >= 3) {
+            let NodeKind::Part(part) = self.kinds[a] else {
+                continue;
+            };
+            for &first in &adjacency[a] {
+                let (chain, b, length) = self.walk(&adjacency, a, first, part);
+                if b <= a
+                    || adjacency[b].len() < 3
+                    || self.kinds[b] != NodeKind::Part(part)
+                    || skip.contains(&(a, b))
+                {
+                    continue;
+                }
+                let thickness = crate::mesh::pca::oriented_extents(&surface(part)).min_element();
+                if length < thickness {
+                    return Some((a, chain, b));
+                }
+            }
+        }
+        None
+    }
+
+    /// Replaces `a`, the nodes of `chain` and `b` by one node at the midpoint of `a` and `b`
+    /// (in `a`'s place), keeping every other bone of `b` on it.
+    fn contract(&mut self, a: usize, chain: &[usize], b: usize) {
+        self.joints[a] = 0.5 * (self.joints[a] + self.joints[b]);
+        let gone = |v: usize| chain.contains(&v) || v == b;
+        let mut seen: Vec<[usize; 2]> = Vec::new();
+        let (mut bones, mut parts) = (Vec::new(), Vec::new());
+        for (&[u, v], &p) in self.bones.iter().zip(&self.bone_parts) {
+            let (u, v) = (if u == b { a } else { u }, if v == b { a } else { v });
+            let key = [u.min(v), u.max(v)];
+            if u == v || chain.contains(&u) || chain.contains(&v) || seen.contains(&key) {
+                continue;
+            }
+            seen.push(key);
+            bones.push([u, v]);
+            parts.push(p);
+        }
+        (self.bones, self.bone_parts) = (bones, parts);
+        let removed: Vec<usize> = (0..self.joints.len()).filter(|&v| gone(v)).collect();
+        self.remove_nodes(&removed);
+    }
+
     /// The nodes of one spur (leaf first, the joint it hangs from excluded).
     fn find_spur(&self, surface: &impl Fn(usize) -> Vec<DVec3>) -> Option<Vec<usize>> {
         let adjacency = self.adjacency();
@@ -28,19 +108,8 @@ impl Skeleton {
             let NodeKind::Part(part) = self.kinds[leaf] else {
                 continue;
             };
-            let (mut chain, mut length) = (vec![leaf], 0.0);
-            let (mut prev, mut at) = (leaf, adjacency[leaf][0]);
-            while adjacency[at].len() == 2 && self.kinds[at] == NodeKind::Part(part) {
-                length += self.joints[prev].distance(self.joints[at]);
-                chain.push(at);
-                let next = if adjacency[at][0] == prev {
-                    adjacency[at][1]
-                } else {
-                    adjacency[at][0]
-                };
-                (prev, at) = (at, next);
-            }
-            length += self.joints[prev].distance(self.joints[at]);
+            let (inner, at, length) = self.walk(&adjacency, leaf, adjacency[leaf][0], part);
+            let chain: Vec<usize> = std::iter::once(leaf).chain(inner).collect();
             if adjacency[at].len() < 3 || self.kinds[at] != NodeKind::Part(part) {
                 continue;
             }
@@ -53,6 +122,31 @@ impl Skeleton {
             }
         }
         None
+    }
+
+    /// Walks from `from` through `first` along degree-2 nodes of `part`: the nodes passed, the node
+    /// where the walk stops, and the length walked.
+    fn walk(
+        &self,
+        adjacency: &[Vec<usize>],
+        from: usize,
+        first: usize,
+        part: usize,
+    ) -> (Vec<usize>, usize, f64) {
+        let (mut chain, mut length) = (Vec::new(), 0.0);
+        let (mut prev, mut at) = (from, first);
+        while adjacency[at].len() == 2 && self.kinds[at] == NodeKind::Part(part) {
+            length += self.joints[prev].distance(self.joints[at]);
+            chain.push(at);
+            let next = if adjacency[at][0] == prev {
+                adjacency[at][1]
+            } else {
+                adjacency[at][0]
+            };
+            (prev, at) = (at, next);
+        }
+        length += self.joints[prev].distance(self.joints[at]);
+        (chain, at, length)
     }
 
     fn adjacency(&self) -> Vec<Vec<usize>> {
@@ -118,5 +212,78 @@ mod tests {
         s.prune_spurs(surface);
         assert_eq!(s.joints.len(), 3);
         assert_eq!(s.bones, vec![[0, 1], [1, 2]]);
+    }
+
+    /// A chest: one part whose two branch joints, 0.2 apart, carry an arm each; the neck and the
+    /// spine leave from them too.
+    fn chest(gap: f64) -> Skeleton {
+        let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+        let h = gap / 2.0;
+        Skeleton {
+            joints: vec![
+                p(-h, 0.0),
+                p(h, 0.0),
+                p(-1.0, 0.0),
+                p(1.0, 0.0),
+                p(0.0, 1.0),
+                p(0.0, -1.0),
+            ],
+            kinds: vec![NodeKind::Part(0); 6],
+            bones: vec![[0, 1], [0, 2], [1, 3], [0, 4], [1, 5]],
+            bone_parts: vec![0; 5],
+            ..Default::default()
+        }
+    }
+
+    fn slab(half_thickness: f64) -> Vec<DVec3> {
+        let mut v = Vec::new();
+        for x in [-1.0, 1.0] {
+            for y in [-1.0, 1.0] {
+                for z in [-half_thickness, half_thickness] {
+                    v.push(DVec3::new(x, y, z));
+                }
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn branch_joints_closer_than_the_part_is_thick_become_one() {
+        let mut s = chest(0.2);
+        s.merge_junctions(|_| slab(0.15));
+        assert_eq!(s.joints.len(), 5);
+        assert_eq!(s.degrees().into_iter().max(), Some(4));
+        assert_eq!(s.joints[0], DVec3::ZERO);
+        assert_eq!(s.leaves(), 4);
+    }
+
+    #[test]
+    fn branch_joints_farther_apart_stay_two() {
+        let mut s = chest(0.5);
+        s.merge_junctions(|_| slab(0.15));
+        assert_eq!(s.joints.len(), 6);
+        assert_eq!(s.bones.len(), 5);
+    }
+
+    #[test]
+    fn a_merge_that_would_break_a_cycle_is_not_made() {
+        // Two branch joints joined twice (a short ring): contracting one path would fold the other.
+        let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+        let mut s = Skeleton {
+            joints: vec![
+                p(-0.1, 0.0),
+                p(0.1, 0.0),
+                p(0.0, 0.05),
+                p(-1.0, 0.0),
+                p(1.0, 0.0),
+            ],
+            kinds: vec![NodeKind::Part(0); 5],
+            bones: vec![[0, 1], [0, 2], [2, 1], [0, 3], [1, 4]],
+            bone_parts: vec![0; 5],
+            ..Default::default()
+        };
+        let before = s.cycles();
+        s.merge_junctions(|_| slab(0.3));
+        assert_eq!(s.cycles(), before);
     }
 }

@@ -418,7 +418,7 @@ def menus_and_preferences():
     prefs = bpy.context.preferences.addons[MODULE].preferences
     assert hasattr(prefs, "binary")
     rna = getattr(bpy.ops.object, OP).get_rna_type().properties
-    for p in ("tau", "method", "measure", "max_concavity", "min_bone_length", "max_influences"):
+    for p in ("tau", "method", "measure", "max_concavity", "min_bone_length", "max_influences", "denoise"):
         assert p in rna, p
     return f"preferences keyed on {MODULE}"
 
