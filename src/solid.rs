@@ -8,6 +8,8 @@ use crate::acd::component::Component;
 use crate::error::Result;
 use crate::mesh::decimate::decimate;
 use crate::mesh::denoise::{denoise, DenoiseOptions};
+use crate::mesh::pca::principal_frame;
+use crate::mesh::perturb::mapped;
 use crate::mesh::proxy::{watertight_proxy, ProxyOptions};
 use crate::mesh::{topology, Aabb, Mesh, MeshFacts};
 use glam::DVec3;
@@ -99,10 +101,16 @@ pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
             }
         }
     }
-    let proxy = watertight_proxy(mesh, &opts.proxy)?;
-    let bbox = mesh.bbox();
+    // The voxel lattice is laid along the mesh's principal frame, not the world's axes, so a
+    // turned copy of the mesh gets the same proxy, turned (the paper's invariance, §5 Table 2).
+    let frame = principal_frame(mesh.positions());
+    let local = mapped(mesh, |p| frame.transform_point3(p))?;
+    let proxy = watertight_proxy(&local, &opts.proxy)?;
+    let bbox = local.bbox();
     let voxel = (bbox.max - bbox.min).max_element() / opts.proxy.resolution as f64;
     let proxy = decimate(&proxy, opts.simplify * voxel)?;
+    let back = frame.inverse();
+    let proxy = mapped(&proxy, |p| back.transform_point3(p))?;
     finish(
         proxy,
         SolidKind::Proxy {

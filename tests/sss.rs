@@ -153,6 +153,48 @@ fn pose(model: &sssrig::Model, rig: &sssrig::rig::Rig, poses: &[(usize, DQuat)])
     Mesh::new(positions, model.mesh.triangles().to_vec()).unwrap()
 }
 
+#[test]
+fn a_turned_copy_of_a_proxy_character_gets_the_turned_proxy() {
+    // Open game meshes go through the voxel proxy; its lattice follows the mesh's principal frame,
+    // so a turned and scaled character gets the same proxy, turned and scaled (on the world's axes
+    // it got another proxy, and the skeleton changed with it). Not for an exactly mirror-symmetric
+    // mesh (the 0 A.D. character): no skew tells which way its frame's left-right axis points, and
+    // a flipped axis lays the lattice mirrored, which gives another proxy.
+    for name in ["bcn_epileptic", "wuson", "frankie"] {
+        let model = sssrig::Model::load(&sample(name)).unwrap();
+        let r = DQuat::from_euler(glam::EulerRot::XYZ, -0.4, 1.2, 0.3);
+        let motion = |p: DVec3| r * p * 2.5 + DVec3::new(1.0, -2.0, 7.0);
+        let moved = perturb::mapped(&model.mesh, motion).unwrap();
+        // The iso-surface itself, before its simplification (which breaks ties between equal
+        // collapse costs by rounding, so the two simplified proxies can differ by a collapse).
+        let raw = SolidOptions {
+            simplify: 0.0,
+            ..Default::default()
+        };
+        let (a, b) = (
+            solid(&model.mesh, &raw).unwrap(),
+            solid(&moved, &raw).unwrap(),
+        );
+        assert_eq!(a.mesh.triangles().len(), b.mesh.triangles().len(), "{name}");
+        let tolerance = 1e-6 * moved.bbox().diagonal();
+        // Every vertex, moved, is a vertex of the other proxy.
+        let far = a
+            .mesh
+            .positions()
+            .iter()
+            .map(|&p| {
+                let q = motion(p);
+                b.mesh
+                    .positions()
+                    .iter()
+                    .map(|v| v.distance(q))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max);
+        assert!(far <= tolerance, "{name}: a proxy vertex is {far} off");
+    }
+}
+
 fn sample(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("samples")

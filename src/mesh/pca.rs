@@ -1,7 +1,7 @@
 //! Principal component analysis of point sets: the principal directions of a spread of points,
 //! and a size that does not change when the points are moved rigidly (unlike an axis-aligned box).
 
-use glam::{DMat3, DVec3};
+use glam::{DAffine3, DMat3, DVec3};
 
 /// The eigenvectors of the covariance of `points`, largest spread first (PCA).
 pub fn principal_axes(points: &[DVec3]) -> [DVec3; 3] {
@@ -49,6 +49,28 @@ pub fn symmetric_eigenvectors(m: DMat3) -> [DVec3; 3] {
     let mut order = [0usize, 1, 2];
     order.sort_by(|&i, &k| a.col(k)[k].total_cmp(&a.col(i)[i]));
     order.map(|i| v.col(i))
+}
+
+/// The rigid map that takes `points` to their principal frame: the mean to the origin and the
+/// principal directions (largest spread first) to x, y and z. Each direction points the way the
+/// points are skewed (the third moment along it is not negative), z completes a right-handed
+/// frame; so a rotated and moved copy of the points has the same image, up to rounding (and up
+/// to the choice the points leave open: equal spreads, or no skew along a direction of symmetry).
+pub fn principal_frame(points: &[DVec3]) -> DAffine3 {
+    let n = points.len().max(1) as f64;
+    let mean = points.iter().copied().sum::<DVec3>() / n;
+    let [a, b, _] = principal_axes(points);
+    let skewed = |d: DVec3| {
+        let third: f64 = points.iter().map(|&p| d.dot(p - mean).powi(3)).sum();
+        if third < 0.0 {
+            -d
+        } else {
+            d
+        }
+    };
+    let (x, y) = (skewed(a), skewed(b));
+    let rotation = DMat3::from_cols(x, y, x.cross(y)).transpose();
+    DAffine3::from_mat3_translation(rotation, -(rotation * mean))
 }
 
 /// The diagonal of the box around `points` aligned with their principal directions: a size that is
@@ -101,6 +123,28 @@ mod tests {
             .collect();
         let [a, _, _] = principal_axes(&pts);
         assert!(a.dot(r * DVec3::X).abs() > 0.999);
+    }
+
+    #[test]
+    fn a_turned_and_moved_copy_has_the_same_principal_image() {
+        // A skewed spread (a cone of points) so every direction has a sign.
+        let pts: Vec<DVec3> = (0..500)
+            .map(|i| {
+                let t = (i as f64 / 499.0).powi(2);
+                let a = i as f64 * 2.399;
+                DVec3::new(5.0 * t, t * a.cos() * 1.5, t * a.sin() * 0.7 + 0.1 * t * t)
+            })
+            .collect();
+        let r = glam::DQuat::from_euler(glam::EulerRot::XYZ, 2.3, -0.7, 1.9);
+        let moved: Vec<DVec3> = pts
+            .iter()
+            .map(|&p| r * p + DVec3::new(4.0, -9.0, 2.0))
+            .collect();
+        let (f, g) = (principal_frame(&pts), principal_frame(&moved));
+        for (p, q) in pts.iter().zip(&moved) {
+            assert!(f.transform_point3(*p).distance(g.transform_point3(*q)) < 1e-9);
+        }
+        assert!(f.matrix3.determinant() > 0.0);
     }
 
     #[test]
