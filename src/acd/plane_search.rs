@@ -11,10 +11,12 @@
 use super::component::Component;
 use super::measure::probe_concavity;
 use super::section::{Plane, Section};
+use crate::hull::convex_hull_estimate;
 use crate::mesh::pca::principal_axes;
 use crate::mesh::topology::{Edges, UnionFind};
 use glam::DVec3;
 use rayon::prelude::*;
+use std::sync::OnceLock;
 
 /// Vertices sampled per component to score candidate cuts.
 const SAMPLE: usize = 800;
@@ -49,130 +51,238 @@ pub struct Candidate {
     pub separates: bool,
 }
 
-/// Candidate planes around the knot, best first: among cuts that leave no sliver, those that
-/// resolve the knot (its concavity at least halves) by the smallest cross-section — the narrowest
-/// neck through the knot, as the minima rule asks (Hoffman & Richards 1984; the paper's [20]). In
-/// a component with a handle ([`Goal::OpenHandle`]), the narrowest cut that opens the handle
-/// without separating anything comes first; in an opened ring ([`Goal::Separate`]) the narrowest
-/// cut that separates it, so a ring ends as genus-0 parts whose openings close its cycle.
+/// How many of the best candidates a cut is attempted with ([`super::tree`]); [`Planes::every`]
+/// ranks only that many.
+pub const TRIED: usize = 8;
+
+/// The candidate planes around a knot, with their cross-sections (each found once) and what has
+/// been assessed of them (each plane at most once, and its score only when a ranking needs it), so
+/// that [`Planes::narrowest`] and [`Planes::every`] share the work.
 ///
-/// Every plane's cross-section area is found first (cheap); planes are then examined in order of
-/// area, a few at a time, until one achieves the goal and the areas pass [`NARROW`] times its area,
-/// so hulls are built for a handful of candidates only; of the narrow ones the nearest to the knot
-/// comes first. When none does (unless `scan` is [`Scan::GoodOnly`], which then gives none), or
-/// with [`Scan::Exhaustive`], every plane is scored by the largest concavity its pieces keep and the
-/// list is ordered by that. Also says whether every plane was scored. `eps` is the distance below
-/// which a vertex counts as on a plane.
-pub fn candidates(search: &Search, scan: Scan) -> (Vec<Candidate>, bool) {
-    let Search {
-        component: c,
-        edges,
-        knot: knot_vertex,
-        concavity: before,
-        eps,
-        goal,
-        ..
-    } = *search;
-    let knot = c.positions[knot_vertex];
-    let extent = crate::mesh::pca::oriented_diagonal(&c.positions);
-    let sample = sample_vertices(c.positions.len());
-    // The plane through the knot itself passes through vertices and is moved off them
-    // (Section::new), to one side or the other: both sides are candidates (at an inner corner they
-    // are different cuts). The other normals point away from the component's centroid, so that a
-    // direction's sign does not matter and a rotated component is cut the same way.
-    let centre = c.centroid();
-    let mut planes = Vec::new();
-    for n in directions(c, knot_vertex, extent) {
-        let n = if n.dot(centre - knot) > 0.0 { -n } else { n };
-        planes.push(Plane::through(knot, n));
-        planes.push(Plane::through(knot, -n));
-        for o in [0.5, -0.5, 1.0, -1.0, 2.0, -2.0] {
-            planes.push(Plane::through(knot + n * (o * 0.02 * extent), n));
+/// The plane through the knot itself passes through vertices and is moved off them
+/// ([`Section::new`]), to one side or the other: both sides are candidates (at an inner corner they
+/// are different cuts). The other normals point away from the component's centroid, so that a
+/// direction's sign does not matter and a rotated component is cut the same way. Planes are kept
+/// in order of their cross-section area through the knot, then of their distance from it.
+pub struct Planes<'s, 'a> {
+    search: &'s Search<'a>,
+    sample: Vec<u32>,
+    planes: Vec<Examined>,
+    /// The area scale of [`by_area_then_nearness`].
+    scale: f64,
+}
+
+/// One candidate plane: its cross-section, the region through the knot, its area, and its
+/// assessment once made.
+struct Examined {
+    section: Section,
+    region: usize,
+    area: f64,
+    assessed: OnceLock<Assessed>,
+}
+
+impl<'s, 'a> Planes<'s, 'a> {
+    /// The planes of `search` (see [`Planes`]) whose cross-section has a region near the knot.
+    pub fn new(search: &'s Search<'a>) -> Planes<'s, 'a> {
+        let Search {
+            component: c,
+            edges,
+            knot: knot_vertex,
+            eps,
+            ..
+        } = *search;
+        let knot = c.positions[knot_vertex];
+        let extent = crate::mesh::pca::oriented_diagonal(&c.positions);
+        let centre = c.centroid();
+        let mut planes = Vec::new();
+        for n in directions(c, knot_vertex, extent) {
+            let n = if n.dot(centre - knot) > 0.0 { -n } else { n };
+            planes.push(Plane::through(knot, n));
+            planes.push(Plane::through(knot, -n));
+            for o in [0.5, -0.5, 1.0, -1.0, 2.0, -2.0] {
+                planes.push(Plane::through(knot + n * (o * 0.02 * extent), n));
+            }
+        }
+        let mut examined: Vec<Examined> = planes
+            .par_iter()
+            .filter_map(|&plane| {
+                let section = Section::new(c, edges, plane, eps).ok()?;
+                let region = section.region_near(knot)?;
+                let area = section.regions[region].area;
+                Some(Examined {
+                    section,
+                    region,
+                    area,
+                    assessed: OnceLock::new(),
+                })
+            })
+            .collect();
+        let scale = examined.iter().map(|e| e.area).fold(0.0, f64::max);
+        let order = by_area_then_nearness(scale);
+        examined.sort_by(|a, b| {
+            order(
+                (a.area, a.section.plane.signed(knot)),
+                (b.area, b.section.plane.signed(knot)),
+            )
+        });
+        Planes {
+            search,
+            sample: sample_vertices(c.positions.len()),
+            planes: examined,
+            scale,
         }
     }
-    let mut by_area: Vec<(Plane, f64)> = planes
-        .par_iter()
-        .filter_map(|&plane| {
-            let section = Section::new(c, edges, plane, eps).ok()?;
-            let region = section.region_near(knot)?;
-            Some((section.plane, section.regions[region].area))
-        })
-        .collect();
-    let order = by_area_then_nearness(by_area.iter().map(|p| p.1).fold(0.0, f64::max));
-    by_area.sort_by(|a, b| order((a.1, a.0.signed(knot)), (b.1, b.0.signed(knot))));
-    if scan != Scan::Exhaustive {
-        let mut found: Vec<Candidate> = Vec::new();
+
+    /// The assessment of plane `i`, made on first use.
+    fn assessed(&self, i: usize) -> &Assessed {
+        let e = &self.planes[i];
+        e.assessed
+            .get_or_init(|| assess(self.search, &e.section, e.region, &self.sample))
+    }
+
+    /// Whether plane `i` is a good cut: it leaves no sliver and achieves the goal.
+    fn good(&self, i: usize) -> bool {
+        let k = self.assessed(i);
+        let achieves = match self.search.goal {
+            Goal::Resolve => k.knot_after <= RESOLVED * self.search.concavity,
+            Goal::OpenHandle => k.pieces == 1,
+            Goal::Separate { .. } => k.separates,
+        };
+        k.bulk >= MIN_BULK && achieves
+    }
+
+    /// Assesses planes `i` in parallel (those not assessed yet).
+    fn assess_all(&self, i: &[usize]) {
+        i.par_iter().for_each(|&i| {
+            self.assessed(i);
+        });
+    }
+
+    /// Scores planes `i` in parallel (those not scored yet).
+    fn score_all(&self, i: &[usize]) {
+        i.par_iter().for_each(|&i| {
+            self.assessed(i).score();
+        });
+    }
+
+    fn candidate(&self, i: usize) -> Candidate {
+        let (e, k) = (&self.planes[i], self.assessed(i));
+        Candidate {
+            section: e.section.clone(),
+            region: e.region,
+            area: e.area,
+            score: k.score.get().copied().unwrap_or(f64::NAN),
+            knot_after: k.knot_after,
+            bulk: k.bulk,
+            pieces: k.pieces,
+            separates: k.separates,
+        }
+    }
+
+    /// The narrowest good cuts (the narrowest neck through the knot, as the minima rule asks:
+    /// Hoffman & Richards 1984, the paper's [20]): those within [`NARROW`] times the least
+    /// cross-section area of a good cut, the nearest to the knot first, then (for equal distances)
+    /// the one whose pieces are most nearly convex (the criterion of CoACD's plane search, Wei et
+    /// al. 2022). Planes are assessed in order of area, [`BATCH`] at a time, until one is good and
+    /// the areas pass [`NARROW`] times its area, so hulls are built for a handful of planes only.
+    /// Empty when no plane is good.
+    pub fn narrowest(&self) -> Vec<Candidate> {
+        let mut found: Vec<usize> = Vec::new();
         let mut limit = f64::INFINITY;
-        for batch in by_area.chunks(BATCH) {
-            if batch[0].1 > limit {
+        let all: Vec<usize> = (0..self.planes.len()).collect();
+        for batch in all.chunks(BATCH) {
+            if self.planes[batch[0]].area > limit {
                 break;
             }
-            let good: Vec<Candidate> = batch
-                .par_iter()
-                .filter_map(|&(plane, _)| assess(search, plane, &sample, false))
-                .filter(|k| good(k, before, goal))
-                .collect();
-            if let Some(least) = good.iter().map(|k| k.area).reduce(f64::min) {
+            self.assess_all(batch);
+            let good = batch.iter().copied().filter(|&i| self.good(i));
+            let good: Vec<usize> = good.collect();
+            if let Some(least) = good.iter().map(|&i| self.planes[i].area).reduce(f64::min) {
                 limit = limit.min(NARROW * least);
             }
             found.extend(good);
         }
-        if !found.is_empty() {
-            found.retain(|k| k.area <= limit);
-            if found.len() > 1 {
-                // Equally narrow cuts: the nearest the knot first, then the one whose pieces are
-                // most nearly convex (the criterion of CoACD's plane search, Wei et al. 2022).
-                let planes: Vec<Plane> = found.iter().map(|k| k.section.plane).collect();
-                found = planes
-                    .par_iter()
-                    .filter_map(|&p| assess(search, p, &sample, true))
-                    .collect();
-            }
-            found.sort_by(|a, b| {
-                let near = order(
-                    (0.0, a.section.plane.signed(knot)),
-                    (0.0, b.section.plane.signed(knot)),
-                );
-                let score = if a.score.is_nan() {
-                    std::cmp::Ordering::Equal
-                } else {
-                    a.score.total_cmp(&b.score)
-                };
-                near.then(score)
-            });
-            return (found, false);
+        found.retain(|&i| self.planes[i].area <= limit);
+        if found.len() > 1 {
+            self.score_all(&found);
         }
-        if scan == Scan::GoodOnly {
-            return (Vec::new(), false);
-        }
+        let knot = self.search.component.positions[self.search.knot];
+        let order = by_area_then_nearness(self.scale);
+        let mut found: Vec<Candidate> = found.into_iter().map(|i| self.candidate(i)).collect();
+        found.sort_by(|a, b| {
+            let near = order(
+                (0.0, a.section.plane.signed(knot)),
+                (0.0, b.section.plane.signed(knot)),
+            );
+            let score = if a.score.is_nan() {
+                std::cmp::Ordering::Equal
+            } else {
+                a.score.total_cmp(&b.score)
+            };
+            near.then(score)
+        });
+        found
     }
-    let mut all: Vec<Candidate> = by_area
-        .par_iter()
-        .filter_map(|&(plane, _)| assess(search, plane, &sample, true))
-        .collect();
-    let rank = |k: &Candidate| -> (u8, f64) {
-        match (good(k, before, goal), k.bulk >= MIN_BULK) {
-            (true, _) => (0, k.area),
-            (false, true) => (1, k.score),
-            (false, false) => (2, k.score),
-        }
-    };
-    all.sort_by(|a, b| {
-        let (ra, rb) = (rank(a), rank(b));
-        ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
-    });
-    (all, true)
-}
 
-/// How far [`candidates`] looks.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Scan {
-    /// The narrowest cuts that achieve the goal; every plane scored when none does.
-    Narrowest,
-    /// Only the narrowest cuts that achieve the goal.
-    GoodOnly,
-    /// Every plane scored.
-    Exhaustive,
+    /// The best [`TRIED`] of every plane: the good cuts by increasing cross-section area, then the
+    /// others that leave no sliver, then the rest, each by the largest concavity its pieces keep
+    /// (1 − convexity, paper Eq. 4, the hulls taken over the sampled vertices); ties in plane
+    /// order. Planes are assessed in order of area only until [`TRIED`] good cuts are found, and
+    /// a plane is scored only while its knot's piece alone leaves it a chance to be among the best.
+    pub fn every(&self) -> Vec<Candidate> {
+        let n = self.planes.len();
+        let mut by_area: Vec<usize> = (0..n).collect();
+        by_area.sort_by(|&a, &b| self.planes[a].area.total_cmp(&self.planes[b].area));
+        let mut best: Vec<usize> = Vec::new();
+        for batch in by_area.chunks(BATCH) {
+            self.assess_all(batch);
+            best.extend(batch.iter().copied().filter(|&i| self.good(i)));
+            if best.len() >= TRIED {
+                break;
+            }
+        }
+        best.truncate(TRIED);
+        for bulky in [true, false] {
+            let want = TRIED - best.len();
+            if want == 0 {
+                break;
+            }
+            let class: Vec<usize> = (0..n)
+                .filter(|&i| !self.good(i) && (self.assessed(i).bulk >= MIN_BULK) == bulky)
+                .collect();
+            best.extend(self.least_scores(class, want));
+        }
+        best.into_iter().map(|i| self.candidate(i)).collect()
+    }
+
+    /// Of planes `class` (assessed, in plane order), the `want` of least score, ties in plane
+    /// order, in that order. Planes are scored in order of the lower bound their knot's piece
+    /// gives, until that bound exceeds the `want`-th least score found.
+    fn least_scores(&self, mut class: Vec<usize>, want: usize) -> Vec<usize> {
+        let key = |i: usize| (self.assessed(i).score_at_least(), i);
+        class.sort_by(|&a, &b| {
+            let (ka, kb) = (key(a), key(b));
+            ka.0.total_cmp(&kb.0).then(ka.1.cmp(&kb.1))
+        });
+        let by_score = |a: &usize, b: &usize| {
+            let (sa, sb) = (self.assessed(*a).score(), self.assessed(*b).score());
+            sa.total_cmp(&sb).then(a.cmp(b))
+        };
+        let mut scored: Vec<usize> = Vec::new();
+        for batch in class.chunks(BATCH) {
+            if scored.len() >= want {
+                let worst = self.assessed(scored[want - 1]).score();
+                if key(batch[0]).0.total_cmp(&worst).is_gt() {
+                    break;
+                }
+            }
+            self.score_all(batch);
+            scored.extend_from_slice(batch);
+            scored.sort_by(by_score);
+        }
+        scored.truncate(want);
+        scored
+    }
 }
 
 /// What the search for a cut of one component starts from.
@@ -209,16 +319,6 @@ pub enum Goal {
         /// A vertex of the other side.
         b: u32,
     },
-}
-
-/// Whether a cut is good: it leaves no sliver and achieves `goal`.
-fn good(k: &Candidate, before: f64, goal: Goal) -> bool {
-    let achieves = match goal {
-        Goal::Resolve => k.knot_after <= RESOLVED * before,
-        Goal::OpenHandle => k.pieces == 1,
-        Goal::Separate { .. } => k.separates,
-    };
-    k.bulk >= MIN_BULK && achieves
 }
 
 /// Orders cuts by cross-section area rounded to a millionth of `scale` (an area), then by the
@@ -311,27 +411,63 @@ fn cube_directions() -> impl Iterator<Item = DVec3> {
         .map(DVec3::normalize)
 }
 
-/// Examines one plane: the pieces cutting the knot's region would leave, their bulk, the knot's
-/// concavity in its piece, and (with `score`) the largest concavity of any piece.
-fn assess(search: &Search, plane: Plane, sample: &[u32], score: bool) -> Option<Candidate> {
+/// What cutting a plane's region through the knot would leave.
+struct Assessed {
+    /// The knot's concavity in the piece it would fall in.
+    knot_after: f64,
+    /// The smallest piece's volume over area^1.5.
+    bulk: f64,
+    /// How many pieces.
+    pieces: usize,
+    /// For [`Goal::Separate`]: the two sides end in different pieces.
+    separates: bool,
+    /// 1 − convexity of the knot's piece (its hull over its sampled vertices and the rim), when
+    /// that hull has volume.
+    knot_term: Option<f64>,
+    /// The volume and the sampled vertices with the rim (at least 4 points) of every other piece.
+    others: Vec<(f64, Vec<DVec3>)>,
+    /// The largest 1 − convexity among the pieces, once computed.
+    score: OnceLock<f64>,
+}
+
+impl Assessed {
+    /// The largest 1 − convexity (paper Eq. 4) among the pieces, their hulls taken over their
+    /// sampled vertices and the rim; 0 when no hull has volume.
+    fn score(&self) -> f64 {
+        *self.score.get_or_init(|| {
+            let terms = self.others.iter().filter_map(|(volume, pts)| {
+                let hull_volume = convex_hull_estimate(pts).map_or(0.0, |h| h.volume());
+                (hull_volume > 0.0).then(|| 1.0 - (volume / hull_volume).clamp(0.0, 1.0))
+            });
+            terms.fold(self.score_at_least(), f64::max)
+        })
+    }
+
+    /// A lower bound of [`Assessed::score`] known without building the other pieces' hulls.
+    fn score_at_least(&self) -> f64 {
+        self.knot_term.map_or(0.0, |t| t.max(0.0))
+    }
+}
+
+/// Examines one plane: the pieces cutting region `region` of its section would leave, their bulk,
+/// the knot's concavity in its piece (and that piece's convexity), and the other pieces' sampled
+/// vertices for [`Assessed::score`].
+fn assess(search: &Search, section: &Section, region: usize, sample: &[u32]) -> Assessed {
     let Search {
         component: c,
         edges,
         knot: knot_vertex,
         knot_normal,
-        eps,
         goal,
         ..
     } = *search;
-    let section = Section::new(c, edges, plane, eps).ok()?;
-    let region = section.region_near(c.positions[knot_vertex])?;
     let area = section.regions[region].area;
-    let labels = virtual_pieces(c, edges, &section, region);
+    let labels = virtual_pieces(c, edges, section, region);
     let separates = match goal {
         Goal::Separate { a, b } => labels[a as usize] != labels[b as usize],
         _ => false,
     };
-    let volumes = piece_volumes(c, &labels, &section);
+    let volumes = piece_volumes(c, &labels, section);
     let bulk = volumes
         .iter()
         .map(|v| v.1 / area.max(f64::MIN_POSITIVE).powf(1.5))
@@ -350,37 +486,34 @@ fn assess(search: &Search, plane: Plane, sample: &[u32], score: bool) -> Option<
         .flat_map(|&l| section.loops[l].iter().map(|&p| section.points[p as usize]))
         .collect();
     let knot_label = labels[knot_vertex];
-    let (mut worst, mut knot_after) = (if score { 0.0f64 } else { f64::NAN }, 0.0);
-    for (label, pts) in &groups {
-        if !score && *label != knot_label {
-            continue;
-        }
-        let mut pts = pts.clone();
+    let pieces = groups.len();
+    let volume_of = |label: u32| volumes.iter().find(|v| v.0 == label).map_or(0.0, |v| v.1);
+    let (mut knot_after, mut knot_term, mut others) = (0.0, None, Vec::new());
+    for (label, mut pts) in groups {
         pts.extend_from_slice(&rim);
         if pts.len() < 4 {
+            continue;
+        }
+        if label != knot_label {
+            others.push((volume_of(label), pts));
             continue;
         }
         // The knot is the last sampled point of its group, before the rim.
         let probe = pts.len() - rim.len() - 1;
         let (hull_volume, along) = probe_concavity(&pts, probe, knot_normal).unwrap_or_default();
-        if score && hull_volume > 0.0 {
-            let volume = volumes.iter().find(|v| v.0 == *label).map_or(0.0, |v| v.1);
-            worst = worst.max(1.0 - (volume / hull_volume).clamp(0.0, 1.0));
-        }
-        if *label == knot_label {
-            knot_after = along;
-        }
+        knot_after = along;
+        knot_term =
+            (hull_volume > 0.0).then(|| 1.0 - (volume_of(label) / hull_volume).clamp(0.0, 1.0));
     }
-    Some(Candidate {
-        section,
-        region,
-        area,
-        score: worst,
+    Assessed {
         knot_after,
         bulk,
-        pieces: groups.len(),
+        pieces,
         separates,
-    })
+        knot_term,
+        others,
+        score: OnceLock::new(),
+    }
 }
 
 /// The volume of each virtual piece, by label: the divergence theorem over its triangles (a

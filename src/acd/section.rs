@@ -71,9 +71,10 @@ pub struct Section {
 impl Section {
     /// Cuts `c` (whose edges are `edges`) by `plane`, first moving the plane by a small multiple
     /// of `eps` along its normal so that no vertex is within [`CLEARANCE`] `eps` of it (then every
-    /// crossing is proper, no two crossings coincide, and the loops are simple).
+    /// crossing is proper, no two crossings coincide, and the loops are simple). The section of
+    /// the moved plane is therefore the same section again.
     pub fn new(c: &Component, edges: &Edges, plane: Plane, eps: f64) -> Result<Section> {
-        let plane = nudge(c, plane, CLEARANCE * eps);
+        let plane = nudge(c, plane, CLEARANCE * eps)?;
         let positive: Vec<bool> = c.positions.iter().map(|&p| plane.signed(p) > 0.0).collect();
         let mut edge_point = vec![NONE; edges.edges.len()];
         let mut points = Vec::new();
@@ -138,18 +139,24 @@ fn crossing(a: DVec3, b: DVec3, sa: f64, sb: f64) -> DVec3 {
     a + (b - a) * (sa / (sa - sb))
 }
 
-/// Moves the plane off the vertices: a vertex on the plane would make a crossing degenerate.
-fn nudge(c: &Component, mut plane: Plane, eps: f64) -> Plane {
+/// Moves the plane off the vertices, so that none is within `eps` of it (a vertex on the plane
+/// would make a crossing degenerate); an error if 64 moves do not clear it.
+fn nudge(c: &Component, mut plane: Plane, eps: f64) -> Result<Plane> {
+    let close = |plane: &Plane| c.positions.iter().any(|&p| plane.signed(p).abs() < eps);
     for k in 0..64 {
-        let close = c.positions.iter().any(|&p| plane.signed(p).abs() < eps);
-        if !close {
-            break;
+        if !close(&plane) {
+            return Ok(plane);
         }
         // Alternate sides with growing steps so the plane stays where it was asked to be.
         let step = eps * (1.5 + k as f64) * if k % 2 == 0 { 1.0 } else { -1.0 };
         plane.offset += step;
     }
-    plane
+    if close(&plane) {
+        return Err(Error::InvalidInput(
+            "cross-section: no plane near the one asked for clears the vertices".into(),
+        ));
+    }
+    Ok(plane)
 }
 
 /// Links the segments the plane cuts in each crossed triangle into closed loops. On a closed

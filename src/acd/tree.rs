@@ -5,7 +5,7 @@
 use super::component::{Component, NO_ORIGIN};
 use super::cut::cut;
 use super::measure::{measure, Measure};
-use super::plane_search::{candidates, Candidate, Goal, Scan, Search, MIN_BULK};
+use super::plane_search::{Candidate, Goal, Planes, Search, MIN_BULK, TRIED};
 use super::section::Plane;
 use crate::error::{Error, Result};
 use crate::mesh::topology;
@@ -141,36 +141,33 @@ impl Decomposition {
             goal,
             eps,
         };
-        let first = |s: &Search, scan| first_cut(s, candidates(s, scan).0, opening, self.min_piece);
+        let first = |s: &Search, list| first_cut(s, list, opening, self.min_piece);
         for (goal, knot, knot_normal) in goals {
             let s = search(goal, knot, knot_normal, m.concavity);
+            let planes = Planes::new(&s);
+            let narrowest = planes.narrowest();
             if goal != Goal::Resolve {
                 // A handle or a ring is cut only where the cut opens or separates it; when no
                 // plane does, the knot is resolved instead (the next goal).
-                if let Some(found) = first(&s, Scan::GoodOnly) {
+                if let Some(found) = first(&s, narrowest) {
                     return Ok(Some(found));
                 }
                 continue;
             }
-            let (list, all) = candidates(&s, Scan::Narrowest);
-            if let Some(found) = first_cut(&s, list, opening, self.min_piece) {
+            // The narrowest good cuts, and when none can be made, the best of every plane.
+            if let Some(found) = first(&s, narrowest) {
                 return Ok(Some(found));
             }
-            // The narrowest good cuts could not be made: the best of every plane, then.
-            if !all {
-                if let Some(found) = first(&s, Scan::Exhaustive) {
-                    return Ok(Some(found));
-                }
+            if let Some(found) = first(&s, planes.every()) {
+                return Ok(Some(found));
             }
         }
         // When nothing resolves the knot, the next deepest pockets elsewhere are tried: a knot
         // that no plane can resolve (a crease between two bulges) must not keep the part from
         // being cut where it can be.
         for (knot, concavity) in other_knots(c, m.knot_vertex, m.concavity)? {
-            if let Some(found) = first(
-                &search(Goal::Resolve, knot, None, concavity),
-                Scan::GoodOnly,
-            ) {
+            let s = search(Goal::Resolve, knot, None, concavity);
+            if let Some(found) = first(&s, Planes::new(&s).narrowest()) {
                 return Ok(Some(found));
             }
         }
@@ -312,7 +309,7 @@ pub fn acd(d: &mut Decomposition, opts: &AcdOptions) -> Result<()> {
     }
 }
 
-/// The first of the best 8 `candidates` of `search` that can be cut and leaves no sliver and no
+/// The first of the best [`TRIED`] `candidates` of `search` that can be cut and leaves no sliver and no
 /// piece shorter than `min_piece`: its plane and pieces.
 fn first_cut(
     search: &Search,
@@ -320,7 +317,7 @@ fn first_cut(
     opening: u32,
     min_piece: f64,
 ) -> Option<(Plane, Vec<Component>)> {
-    for cand in candidates.into_iter().take(8) {
+    for cand in candidates.into_iter().take(TRIED) {
         let Ok(pieces) = cut(
             search.component,
             search.edges,
