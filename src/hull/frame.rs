@@ -135,6 +135,7 @@ fn coordinate_ranges(points: &[DVec3], origin: DVec3, axes: &[DVec3; 3]) -> (DVe
     let first = local(&points[0]);
     points
         .par_iter()
+        .with_min_len(CHUNK)
         .map(|p| {
             let l = local(p);
             (l, l)

@@ -84,7 +84,11 @@ impl Prepared {
     /// Whitens `points` in `frame` and drops the points strictly inside the hull of their extreme
     /// points along [`DIRECTIONS`] directions (none of them can be a hull vertex).
     pub fn new(points: &[DVec3], frame: &Frame) -> Prepared {
-        let whitened: Vec<DVec3> = points.par_iter().map(|&p| frame.whiten(p)).collect();
+        let whitened: Vec<DVec3> = points
+            .par_iter()
+            .with_min_len(CHUNK)
+            .map(|&p| frame.whiten(p))
+            .collect();
         let survivors = prefilter(&whitened);
         Prepared {
             whitened,
@@ -121,7 +125,12 @@ impl Prepared {
             .iter()
             .map(|&i| self.whitened[i as usize])
             .collect();
-        let (points, map) = crate::mesh::weld::weld_positions(&points, weld);
+        let (points, map) = if crate::mesh::weld::any_within(&points, weld) {
+            crate::mesh::weld::weld_positions(&points, weld)
+        } else {
+            let n = points.len() as u32;
+            (points, (0..n).collect())
+        };
         let mut ids = vec![u32::MAX; points.len()];
         for (i, &w) in map.iter().enumerate().rev() {
             ids[w as usize] = self.survivors[i];
@@ -250,6 +259,7 @@ fn prefilter(whitened: &[DVec3]) -> Vec<u32> {
     };
     let mut kept: Vec<u32> = whitened
         .par_iter()
+        .with_min_len(CHUNK)
         .enumerate()
         .filter(|(_, w)| keep(w))
         .map(|(i, _)| i as u32)
@@ -264,33 +274,37 @@ fn prefilter(whitened: &[DVec3]) -> Vec<u32> {
 /// lattice), lowest index among ties; sorted, without repeats.
 fn extreme_points(whitened: &[DVec3]) -> Vec<u32> {
     let dirs: Vec<DVec3> = (0..DIRECTIONS).map(fibonacci_direction).collect();
-    let partial: Vec<Vec<(f64, u32)>> = whitened
+    let (dx, dy, dz): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+        dirs.iter().map(|d| d.x).collect(),
+        dirs.iter().map(|d| d.y).collect(),
+        dirs.iter().map(|d| d.z).collect(),
+    );
+    // Every point against every direction (the directions innermost, where the compiler can take
+    // several at once), as `d.dot(w)` computes it.
+    let partial: Vec<([f64; DIRECTIONS], [u32; DIRECTIONS])> = whitened
         .par_chunks(CHUNK)
         .enumerate()
         .map(|(c, chunk)| {
             let base = (c * CHUNK) as u32;
-            dirs.iter()
-                .map(|d| {
-                    chunk
-                        .iter()
-                        .enumerate()
-                        .fold((f64::NEG_INFINITY, 0), |best, (i, w)| {
-                            let v = d.dot(*w);
-                            if v > best.0 {
-                                (v, base + i as u32)
-                            } else {
-                                best
-                            }
-                        })
-                })
-                .collect()
+            let mut value = [f64::NEG_INFINITY; DIRECTIONS];
+            let mut index = [0u32; DIRECTIONS];
+            for (i, w) in chunk.iter().enumerate() {
+                for k in 0..DIRECTIONS {
+                    let v = dx[k] * w.x + dy[k] * w.y + dz[k] * w.z;
+                    if v > value[k] {
+                        value[k] = v;
+                        index[k] = base + i as u32;
+                    }
+                }
+            }
+            (value, index)
         })
         .collect();
-    let mut best = vec![(f64::NEG_INFINITY, 0u32); DIRECTIONS];
-    for chunk in &partial {
-        for (b, c) in best.iter_mut().zip(chunk) {
-            if c.0 > b.0 {
-                *b = *c;
+    let mut best = [(f64::NEG_INFINITY, 0u32); DIRECTIONS];
+    for (value, index) in &partial {
+        for k in 0..DIRECTIONS {
+            if value[k] > best[k].0 {
+                best[k] = (value[k], index[k]);
             }
         }
     }

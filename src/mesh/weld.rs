@@ -55,6 +55,26 @@ pub fn weld_positions(positions: &[DVec3], tolerance: f64) -> (Vec<DVec3>, Vec<u
     (welded, map)
 }
 
+/// Whether two of `positions` are within `tolerance` of each other (by the test
+/// [`weld_positions`] makes, so when this is false it welds nothing), found by a sweep along x.
+/// True for a tolerance that is not positive, where welding merges equal positions.
+pub fn any_within(positions: &[DVec3], tolerance: f64) -> bool {
+    if tolerance.is_nan() || tolerance <= 0.0 {
+        return true;
+    }
+    let tol2 = tolerance * tolerance;
+    let mut by_x: Vec<DVec3> = positions.to_vec();
+    by_x.sort_unstable_by(|a, b| a.x.total_cmp(&b.x));
+    (0..by_x.len()).any(|i| {
+        let p = by_x[i];
+        // The squared distance is at least its x term, which grows along the sweep.
+        by_x[i + 1..]
+            .iter()
+            .take_while(|q| (q.x - p.x) * (q.x - p.x) <= tol2)
+            .any(|q| q.distance_squared(p) <= tol2)
+    })
+}
+
 /// The 27 cells around `k` (wrapping at the integer range's ends, which no finite model reaches).
 fn neighbour_cells(k: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
     (0..27).map(move |i| {
@@ -100,6 +120,17 @@ mod tests {
         let (w, map) = weld_positions(&p, 1e-6);
         assert_eq!(w.len(), 3);
         assert_eq!(map, vec![0, 1, 0, 2, 1]);
+    }
+
+    #[test]
+    fn any_within_finds_the_pairs_welding_merges() {
+        let p = [DVec3::ZERO, DVec3::X, DVec3::new(0.5, 1e-7, 0.0)];
+        assert!(!any_within(&p, 1e-6));
+        let q = [DVec3::X, DVec3::ZERO, DVec3::new(1e-7, 1e-7, 0.0)];
+        assert!(any_within(&q, 1e-6));
+        assert!(any_within(&p, 0.0));
+        assert_eq!(weld_positions(&p, 1e-6).0.len(), 3);
+        assert_eq!(weld_positions(&q, 1e-6).0.len(), 2);
     }
 
     #[test]
