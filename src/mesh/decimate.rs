@@ -19,6 +19,7 @@
 use super::Mesh;
 use crate::error::Result;
 use glam::{DMat3, DVec3};
+use rayon::prelude::*;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -91,22 +92,23 @@ pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
     }
     let mut s = State::new(mesh);
     let limit = max_error * max_error;
-    let mut heap = BinaryHeap::new();
-    for (a, b) in s.edges() {
-        s.push(&mut heap, a, b);
-    }
-    while let Some(Reverse((cost, a, b, va, vb))) = heap.pop() {
+    // Collapses dearer than the limit are never taken, and the cheaper ones all come first, so
+    // they are not queued at all.
+    let first: Vec<Entry> = s
+        .edges()
+        .par_iter()
+        .filter_map(|&(a, b)| s.entry(a, b, limit))
+        .collect();
+    let mut heap = BinaryHeap::from(first);
+    while let Some(Reverse((_, a, b, va, vb))) = heap.pop() {
         if s.version[a as usize] != va || s.version[b as usize] != vb {
             continue;
-        }
-        if f64::from_bits(cost) > limit {
-            break;
         }
         let p = s.target(a, b).0;
         if s.can_collapse(a, b, p) {
             s.collapse(a, b, p);
             for w in s.neighbours(a) {
-                s.push(&mut heap, a, w);
+                heap.extend(s.entry(a, w, limit));
             }
         }
     }
@@ -183,16 +185,19 @@ impl State {
         best
     }
 
-    fn push(&self, heap: &mut BinaryHeap<Entry>, a: u32, b: u32) {
+    /// The queue entry of the collapse of edge a–b, unless its error exceeds `limit`.
+    fn entry(&self, a: u32, b: u32, limit: f64) -> Option<Entry> {
         let (a, b) = (a.min(b), a.max(b));
         let cost = self.target(a, b).1;
-        heap.push(Reverse((
-            cost.to_bits(),
-            a,
-            b,
-            self.version[a as usize],
-            self.version[b as usize],
-        )));
+        (cost <= limit).then(|| {
+            Reverse((
+                cost.to_bits(),
+                a,
+                b,
+                self.version[a as usize],
+                self.version[b as usize],
+            ))
+        })
     }
 
     fn neighbours(&self, v: u32) -> Vec<u32> {
