@@ -76,17 +76,36 @@ impl Section {
     pub fn new(c: &Component, edges: &Edges, plane: Plane, eps: f64) -> Result<Section> {
         let plane = nudge(c, plane, CLEARANCE * eps)?;
         let positive: Vec<bool> = c.positions.iter().map(|&p| plane.signed(p) > 0.0).collect();
-        let mut edge_point = vec![NONE; edges.edges.len()];
-        let mut points = Vec::new();
-        for (i, e) in edges.edges.iter().enumerate() {
-            if positive[e.a as usize] != positive[e.b as usize] {
-                let (a, b) = (c.positions[e.a as usize], c.positions[e.b as usize]);
-                let (sa, sb) = (plane.signed(a), plane.signed(b));
-                edge_point[i] = points.len() as u32;
-                points.push(crossing(a, b, sa, sb));
+        // The triangles with corners on both sides, and their sides that cross (numbered in the
+        // order of the edges).
+        let crosses = |e: u32| {
+            let e = &edges.edges[e as usize];
+            positive[e.a as usize] != positive[e.b as usize]
+        };
+        let mut crossed: Vec<usize> = Vec::new();
+        for (t, tri) in c.triangles.iter().enumerate() {
+            let [a, b, d] = tri.map(|v| positive[v as usize]);
+            if a != b || b != d {
+                crossed.push(t);
             }
         }
-        let loops = chain_loops(edges, &edge_point, points.len())?;
+        let mut crossing_edges: Vec<u32> = crossed
+            .iter()
+            .flat_map(|&t| edges.triangle_edges[t])
+            .filter(|&e| crosses(e))
+            .collect();
+        crossing_edges.sort_unstable();
+        crossing_edges.dedup();
+        let mut edge_point = vec![NONE; edges.edges.len()];
+        let mut points = Vec::with_capacity(crossing_edges.len());
+        for &i in &crossing_edges {
+            let e = &edges.edges[i as usize];
+            let (a, b) = (c.positions[e.a as usize], c.positions[e.b as usize]);
+            let (sa, sb) = (plane.signed(a), plane.signed(b));
+            edge_point[i as usize] = points.len() as u32;
+            points.push(crossing(a, b, sa, sb));
+        }
+        let loops = chain_loops(edges, &crossed, &edge_point, points.len())?;
         let mut point_loop = vec![NONE; points.len()];
         for (l, lp) in loops.iter().enumerate() {
             lp.iter().for_each(|&p| point_loop[p as usize] = l as u32);
@@ -159,9 +178,14 @@ fn nudge(c: &Component, mut plane: Plane, eps: f64) -> Result<Plane> {
     Ok(plane)
 }
 
-/// Links the segments the plane cuts in each crossed triangle into closed loops. On a closed
-/// manifold every crossing point has exactly two segments.
-fn chain_loops(edges: &Edges, edge_point: &[u32], n: usize) -> Result<Vec<Vec<u32>>> {
+/// Links the segments the plane cuts in each of the `crossed` triangles (in increasing order) into
+/// closed loops. On a closed manifold every crossing point has exactly two segments.
+fn chain_loops(
+    edges: &Edges,
+    crossed: &[usize],
+    edge_point: &[u32],
+    n: usize,
+) -> Result<Vec<Vec<u32>>> {
     let mut next = vec![[NONE; 2]; n];
     let mut link = |a: u32, b: u32| -> Result<()> {
         for (x, y) in [(a, b), (b, a)] {
@@ -177,7 +201,8 @@ fn chain_loops(edges: &Edges, edge_point: &[u32], n: usize) -> Result<Vec<Vec<u3
         }
         Ok(())
     };
-    for sides in &edges.triangle_edges {
+    for &t in crossed {
+        let sides = &edges.triangle_edges[t];
         let mut crossings = [NONE; 3];
         let mut count = 0;
         for &e in sides {
