@@ -273,34 +273,31 @@ fn prefilter(whitened: &[DVec3]) -> Vec<u32> {
 /// The point furthest along each of [`DIRECTIONS`] directions spread over the sphere (a Fibonacci
 /// lattice), lowest index among ties; sorted, without repeats.
 fn extreme_points(whitened: &[DVec3]) -> Vec<u32> {
-    let dirs: Vec<DVec3> = (0..DIRECTIONS).map(fibonacci_direction).collect();
-    let (dx, dy, dz): (Vec<f64>, Vec<f64>, Vec<f64>) = (
-        dirs.iter().map(|d| d.x).collect(),
-        dirs.iter().map(|d| d.y).collect(),
-        dirs.iter().map(|d| d.z).collect(),
-    );
-    // Every point against every direction (the directions innermost, where the compiler can take
-    // several at once), as `d.dot(w)` computes it.
-    let partial: Vec<([f64; DIRECTIONS], [u32; DIRECTIONS])> = whitened
+    let dirs: [DVec3; DIRECTIONS] = std::array::from_fn(fibonacci_direction);
+    let (dx, dy, dz) = (dirs.map(|d| d.x), dirs.map(|d| d.y), dirs.map(|d| d.z));
+    // Every point against every direction, as `d.dot(w)` computes it: the directions innermost
+    // and the update without a branch (`keep` is all ones where the old maximum stays), so that
+    // the compiler takes several directions at once.
+    let partial: Vec<([f64; DIRECTIONS], [u64; DIRECTIONS])> = whitened
         .par_chunks(CHUNK)
         .enumerate()
         .map(|(c, chunk)| {
-            let base = (c * CHUNK) as u32;
+            let base = (c * CHUNK) as u64;
             let mut value = [f64::NEG_INFINITY; DIRECTIONS];
-            let mut index = [0u32; DIRECTIONS];
+            let mut index = [0u64; DIRECTIONS];
             for (i, w) in chunk.iter().enumerate() {
+                let i = base + i as u64;
                 for k in 0..DIRECTIONS {
                     let v = dx[k] * w.x + dy[k] * w.y + dz[k] * w.z;
-                    if v > value[k] {
-                        value[k] = v;
-                        index[k] = base + i as u32;
-                    }
+                    let keep = u64::from(v > value[k]).wrapping_sub(1);
+                    value[k] = f64::from_bits((value[k].to_bits() & keep) | (v.to_bits() & !keep));
+                    index[k] = (index[k] & keep) | (i & !keep);
                 }
             }
             (value, index)
         })
         .collect();
-    let mut best = [(f64::NEG_INFINITY, 0u32); DIRECTIONS];
+    let mut best = [(f64::NEG_INFINITY, 0u64); DIRECTIONS];
     for (value, index) in &partial {
         for k in 0..DIRECTIONS {
             if value[k] > best[k].0 {
@@ -308,7 +305,7 @@ fn extreme_points(whitened: &[DVec3]) -> Vec<u32> {
             }
         }
     }
-    let mut ids: Vec<u32> = best.into_iter().map(|(_, i)| i).collect();
+    let mut ids: Vec<u32> = best.into_iter().map(|(_, i)| i as u32).collect();
     ids.sort_unstable();
     ids.dedup();
     ids
