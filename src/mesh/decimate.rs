@@ -99,20 +99,76 @@ pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
         .par_iter()
         .filter_map(|&(a, b)| s.entry(a, b, limit))
         .collect();
-    let mut heap = BinaryHeap::from(first);
-    while let Some(Reverse((_, a, b, va, vb))) = heap.pop() {
-        if s.version[a as usize] != va || s.version[b as usize] != vb {
-            continue;
-        }
+    let mut queue = Queue::new(first);
+    while let Some(Reverse((_, a, b, _, _))) = queue.pop(|e| s.fresh(e)) {
         let p = s.target(a, b).0;
         if s.can_collapse(a, b, p) {
             s.collapse(a, b, p);
             for w in s.neighbours(a) {
-                heap.extend(s.entry(a, w, limit));
+                if let Some(e) = s.entry(a, w, limit) {
+                    queue.push(e);
+                }
             }
         }
     }
     s.finish()
+}
+
+/// The queued collapses, cheapest first: a binary heap of those up to a cost bound, and the dearer
+/// ones unsorted beside it, moved into the heap (the stale ones dropped) only when the heap runs
+/// out. The heap stays small enough for the caches, and most stale entries never enter it.
+struct Queue {
+    heap: BinaryHeap<Entry>,
+    /// The heap holds the entries whose cost (as bits) is at most this, `later` the others.
+    bound: Option<u64>,
+    later: Vec<Entry>,
+}
+
+/// The least share of the entries waiting that is moved into the heap when it runs out.
+const MOVED: usize = 4;
+
+impl Queue {
+    fn new(entries: Vec<Entry>) -> Queue {
+        Queue {
+            heap: BinaryHeap::new(),
+            bound: None,
+            later: entries,
+        }
+    }
+
+    fn push(&mut self, e: Entry) {
+        if self.bound.is_some_and(|b| e.0 .0 <= b) {
+            self.heap.push(e);
+        } else {
+            self.later.push(e);
+        }
+    }
+
+    /// The cheapest entry that is `fresh` (stale entries may be dropped unseen).
+    fn pop(&mut self, fresh: impl Fn(&Entry) -> bool) -> Option<Entry> {
+        loop {
+            while let Some(e) = self.heap.pop() {
+                if fresh(&e) {
+                    return Some(e);
+                }
+            }
+            self.later.retain(|e| fresh(e));
+            if self.later.is_empty() {
+                return None;
+            }
+            let k = (self.later.len() / MOVED).min(self.later.len() - 1);
+            let bound = self.later.select_nth_unstable_by_key(k, |e| e.0 .0).1 .0 .0;
+            self.bound = Some(bound);
+            let heap = &mut self.heap;
+            self.later.retain(|&e| {
+                let now = e.0 .0 <= bound;
+                if now {
+                    heap.push(e);
+                }
+                !now
+            });
+        }
+    }
 }
 
 struct State {
@@ -156,6 +212,12 @@ impl State {
             mark: vec![0; n],
             stamp: 0,
         }
+    }
+
+    /// Whether the vertices of entry `e` are as they were when it was queued.
+    fn fresh(&self, e: &Entry) -> bool {
+        let (_, a, b, va, vb) = e.0;
+        self.version[a as usize] == va && self.version[b as usize] == vb
     }
 
     /// Every edge once, as (smaller, larger) vertex.
@@ -365,6 +427,28 @@ mod tests {
         facts_ok(&d);
         assert_eq!(d.facts().genus, Some(1));
         assert!(d.triangles().len() < torus.triangles().len());
+    }
+
+    #[test]
+    fn the_queue_gives_the_fresh_entries_cheapest_first() {
+        let hash = |i: u64| i.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40;
+        let entry = |i: u64| Reverse((hash(i) % 500, (hash(i + 7) % 5) as u32, i as u32, 0, 0));
+        let fresh = |e: &Entry| e.0 .2 % 7 != 3;
+        let mut queue = Queue::new((0..3000).map(entry).collect());
+        let mut heap: BinaryHeap<Entry> = (0..3000).map(entry).collect();
+        for i in 3000..6000 {
+            // Pushes between pops, cheaper and dearer than what has been taken.
+            let (e, h) = (
+                queue.pop(fresh),
+                std::iter::from_fn(|| heap.pop()).find(fresh),
+            );
+            assert_eq!(e, h);
+            queue.push(entry(i));
+            heap.push(entry(i));
+        }
+        let rest: Vec<Entry> = std::iter::from_fn(|| queue.pop(fresh)).collect();
+        let expected: Vec<Entry> = std::iter::from_fn(|| heap.pop()).filter(fresh).collect();
+        assert_eq!(rest, expected);
     }
 
     #[test]
