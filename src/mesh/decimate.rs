@@ -227,7 +227,7 @@ impl State {
             .iter()
             .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
             .collect();
-        e.sort_unstable();
+        e.par_sort_unstable();
         e.dedup();
         e
     }

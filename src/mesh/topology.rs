@@ -2,6 +2,7 @@
 //!
 //! Everything here is computed from the triangle list alone (no positions), in O(n log n) at most.
 
+use rayon::slice::ParallelSliceMut;
 use std::collections::HashMap;
 
 /// An undirected edge and the triangles around it.
@@ -41,7 +42,8 @@ pub fn edges(triangles: &[[u32; 3]]) -> Edges {
             sides.push((key, (t as u32) * 3 + k as u32));
         }
     }
-    sides.sort_unstable();
+    // The keys are distinct (one per corner), so any sort gives this order.
+    sides.par_sort_unstable();
     let mut edges = Vec::new();
     let mut triangle_edges = vec![[0u32; 3]; triangles.len()];
     let mut i = 0;
