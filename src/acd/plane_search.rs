@@ -5,7 +5,7 @@
 //! directions lying in the plane of the hull facet over the knot's pocket. Each candidate is scored
 //! by the concavity the resulting pieces keep (the criterion of ACD, Lien & Amato 2008, and of
 //! CoACD's plane search, Wei et al. 2022, §5), evaluated without building the pieces: the
-//! pieces are found by a union–find over the vertices that does not join across the chosen loops,
+//! pieces are found by a search over the vertices that does not cross the chosen loops,
 //! and their concavity is measured on a fixed sample of their vertices. Only the winner is cut.
 
 use super::component::Component;
@@ -66,6 +66,8 @@ pub const TRIED: usize = 8;
 /// in order of their cross-section area through the knot, then of their distance from it.
 pub struct Planes<'s, 'a> {
     search: &'s Search<'a>,
+    /// The component's edges around each vertex, if its edges connect all its vertices.
+    links: Option<Links>,
     sample: Vec<u32>,
     planes: Vec<Examined>,
     /// The area scale of [`by_area_then_nearness`].
@@ -127,6 +129,7 @@ impl<'s, 'a> Planes<'s, 'a> {
         });
         Planes {
             search,
+            links: Links::new(c.positions.len(), edges).filter(Links::connected),
             sample: sample_vertices(c.positions.len()),
             planes: examined,
             scale,
@@ -136,8 +139,18 @@ impl<'s, 'a> Planes<'s, 'a> {
     /// The assessment of plane `i`, made on first use.
     fn assessed(&self, i: usize) -> &Assessed {
         let e = &self.planes[i];
-        e.assessed
-            .get_or_init(|| assess(self.search, &e.section, e.region, &self.sample))
+        e.assessed.get_or_init(|| {
+            let labels = match &self.links {
+                Some(links) => links.pieces(self.search.edges, &e.section, e.region),
+                None => virtual_pieces(
+                    self.search.component,
+                    self.search.edges,
+                    &e.section,
+                    e.region,
+                ),
+            };
+            assess(self.search, &e.section, e.region, &labels, &self.sample)
+        })
     }
 
     /// Whether plane `i` is a good cut: it leaves no sliver and achieves the goal.
@@ -449,25 +462,29 @@ impl Assessed {
     }
 }
 
-/// Examines one plane: the pieces cutting region `region` of its section would leave, their bulk,
-/// the knot's concavity in its piece (and that piece's convexity), and the other pieces' sampled
-/// vertices for [`Assessed::score`].
-fn assess(search: &Search, section: &Section, region: usize, sample: &[u32]) -> Assessed {
+/// Examines one plane: the pieces cutting region `region` of its section would leave (vertex
+/// `v` falling in piece `labels[v]`), their bulk, the knot's concavity in its piece (and that
+/// piece's convexity), and the other pieces' sampled vertices for [`Assessed::score`].
+fn assess(
+    search: &Search,
+    section: &Section,
+    region: usize,
+    labels: &[u32],
+    sample: &[u32],
+) -> Assessed {
     let Search {
         component: c,
-        edges,
         knot: knot_vertex,
         knot_normal,
         goal,
         ..
     } = *search;
     let area = section.regions[region].area;
-    let labels = virtual_pieces(c, edges, section, region);
     let separates = match goal {
         Goal::Separate { a, b } => labels[a as usize] != labels[b as usize],
         _ => false,
     };
-    let volumes = piece_volumes(c, &labels, section);
+    let volumes = piece_volumes(c, labels, section);
     let bulk = volumes
         .iter()
         .map(|v| v.1 / area.max(f64::MIN_POSITIVE).powf(1.5))
@@ -541,7 +558,8 @@ fn piece_volumes(c: &Component, labels: &[u32], s: &Section) -> Vec<(u32, f64)> 
 }
 
 /// The piece each vertex would fall in if `region` were cut: vertices join along every edge except
-/// those crossing the region's loops, and each side's cap joins all the vertices it touches.
+/// those crossing the region's loops, and each side's cap joins all the vertices it touches (by
+/// union–find; [`Links::pieces`] finds the same faster where the edges connect every vertex).
 fn virtual_pieces(c: &Component, edges: &Edges, s: &Section, region: usize) -> Vec<u32> {
     let chosen: Vec<bool> = (0..s.loops.len())
         .map(|l| s.regions[region].loops.contains(&l))
@@ -567,6 +585,119 @@ fn virtual_pieces(c: &Component, edges: &Edges, s: &Section, region: usize) -> V
         }
     }
     (0..c.positions.len() as u32).map(|v| uf.find(v)).collect()
+}
+
+/// The edges around each vertex (compressed rows): the other end and the edge's index.
+struct Links {
+    offsets: Vec<u32>,
+    links: Vec<(u32, u32)>,
+}
+
+/// Marks a vertex no search has reached yet.
+const UNSEEN: u32 = u32::MAX;
+
+impl Links {
+    fn new(n: usize, edges: &Edges) -> Option<Links> {
+        let mut offsets = vec![0u32; n + 1];
+        for e in &edges.edges {
+            offsets[e.a as usize + 1] += 1;
+            offsets[e.b as usize + 1] += 1;
+        }
+        for v in 0..n {
+            offsets[v + 1] += offsets[v];
+        }
+        let mut fill = offsets.clone();
+        let mut links = vec![(0, 0); 2 * edges.edges.len()];
+        for (i, e) in edges.edges.iter().enumerate() {
+            for (v, w) in [(e.a, e.b), (e.b, e.a)] {
+                links[fill[v as usize] as usize] = (w, i as u32);
+                fill[v as usize] += 1;
+            }
+        }
+        (n > 0).then_some(Links { offsets, links })
+    }
+
+    fn of(&self, v: u32) -> &[(u32, u32)] {
+        &self.links[self.offsets[v as usize] as usize..self.offsets[v as usize + 1] as usize]
+    }
+
+    /// Whether the edges join every vertex to vertex 0.
+    fn connected(&self) -> bool {
+        let n = self.offsets.len() - 1;
+        let mut seen = vec![false; n];
+        let mut stack = vec![0u32];
+        seen[0] = true;
+        let mut count = 1;
+        while let Some(v) = stack.pop() {
+            for &(w, _) in self.of(v) {
+                if !seen[w as usize] {
+                    seen[w as usize] = true;
+                    count += 1;
+                    stack.push(w);
+                }
+            }
+        }
+        count == n
+    }
+
+    /// The pieces of [`virtual_pieces`] (the same partition, numbered 0 and 1) for a connected
+    /// component. The cut leaves at most two pieces, one holding the vertices by the cut on its
+    /// positive side, the other those on its negative side (a piece without a vertex by the cut
+    /// would have been a component of its own). Both are searched from those vertices at once,
+    /// one vertex at a time each, along edges that do not cross the region's loops, until one
+    /// search ends (that piece is whole, the other is the rest) or they meet (one piece).
+    fn pieces(&self, edges: &Edges, s: &Section, region: usize) -> Vec<u32> {
+        let n = self.offsets.len() - 1;
+        let chosen: Vec<bool> = (0..s.loops.len())
+            .map(|l| s.regions[region].loops.contains(&l))
+            .collect();
+        let cut = |e: u32| {
+            let p = s.edge_point[e as usize];
+            p != u32::MAX && chosen[s.point_loop[p as usize] as usize]
+        };
+        let mut label = vec![UNSEEN; n];
+        let mut queues: [Vec<u32>; 2] = [Vec::new(), Vec::new()];
+        for &l in &s.regions[region].loops {
+            for &p in &s.loops[l] {
+                let e = &edges.edges[s.point_edge[p as usize] as usize];
+                for v in [e.a, e.b] {
+                    let side = usize::from(!s.positive[v as usize]);
+                    if label[v as usize] == UNSEEN {
+                        label[v as usize] = side as u32;
+                        queues[side].push(v);
+                    }
+                }
+            }
+        }
+        let mut next = [0usize; 2];
+        loop {
+            for side in 0..2 {
+                let Some(&v) = queues[side].get(next[side]) else {
+                    let whole = side as u32;
+                    label.iter_mut().for_each(|l| {
+                        if *l != whole {
+                            *l = 1 - whole;
+                        }
+                    });
+                    return label;
+                };
+                next[side] += 1;
+                for &(w, e) in self.of(v) {
+                    if cut(e) {
+                        continue;
+                    }
+                    match label[w as usize] {
+                        UNSEEN => {
+                            label[w as usize] = side as u32;
+                            queues[side].push(w);
+                        }
+                        l if l == side as u32 => {}
+                        _ => return vec![0; n],
+                    }
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -60,6 +60,8 @@ pub struct Section {
     pub edge_point: Vec<u32>,
     /// Crossing points (on the plane).
     pub points: Vec<DVec3>,
+    /// Per crossing point: the edge it lies on.
+    pub point_edge: Vec<u32>,
     /// The loops, as cycles of crossing-point indices.
     pub loops: Vec<Vec<u32>>,
     /// Per crossing point: its loop.
@@ -116,6 +118,7 @@ impl Section {
             positive,
             edge_point,
             points,
+            point_edge: crossing_edges,
             loops,
             point_loop,
             regions,
