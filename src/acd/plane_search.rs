@@ -705,6 +705,44 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_two_sided_search_finds_the_pieces_union_find_finds() {
+        let meshes = [
+            crate::shapes::torus(1.0, 0.3, 32, 12).unwrap(),
+            crate::shapes::plus_cross(),
+            crate::shapes::stick_figure(),
+        ];
+        for mesh in meshes {
+            let c = Component::from_solid(&mesh).unwrap();
+            let edges = crate::mesh::topology::edges(&c.triangles);
+            let links = Links::new(c.positions.len(), &edges).unwrap();
+            assert!(links.connected());
+            let centre = c.centroid();
+            for d in cube_directions() {
+                for o in [-0.3, 0.0, 0.2] {
+                    let plane = Plane::through(centre + d * o, d);
+                    let Ok(s) = Section::new(&c, &edges, plane, 1e-9) else {
+                        continue;
+                    };
+                    for region in 0..s.regions.len() {
+                        let a = virtual_pieces(&c, &edges, &s, region);
+                        let b = links.pieces(&edges, &s, region);
+                        // The same partition: the labels correspond one to one.
+                        let distinct = |mut l: Vec<(u32, u32)>| {
+                            l.sort_unstable();
+                            l.dedup();
+                            l.len()
+                        };
+                        let pairs: Vec<(u32, u32)> = a.iter().copied().zip(b).collect();
+                        let n = distinct(pairs.clone());
+                        assert_eq!(n, distinct(pairs.iter().map(|p| (p.0, 0)).collect()));
+                        assert_eq!(n, distinct(pairs.iter().map(|p| (0, p.1)).collect()));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn cube_directions_are_unit_distinct_and_closed_under_axis_flips() {
         let d: Vec<DVec3> = cube_directions().collect();
         assert_eq!(d.len(), 13);
