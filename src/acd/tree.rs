@@ -10,6 +10,7 @@ use super::section::Plane;
 use crate::error::{Error, Result};
 use crate::mesh::topology;
 use glam::DVec3;
+use rayon::prelude::*;
 
 /// One node of the tree: a component and what is known of it.
 #[derive(Clone, Debug)]
@@ -78,6 +79,16 @@ impl Decomposition {
 
     fn push(&mut self, component: Component, parent: Option<usize>) -> Result<usize> {
         let measure = measure(&component)?;
+        self.push_measured(component, measure, parent)
+    }
+
+    /// Adds `component` (of measure `measure`) as a child of `parent`.
+    fn push_measured(
+        &mut self,
+        component: Component,
+        measure: Measure,
+        parent: Option<usize>,
+    ) -> Result<usize> {
         let genus = component.genus();
         let depth = parent.map_or(0, |p| self.parts[p].depth + 1);
         self.parts.push(Part {
@@ -202,9 +213,10 @@ impl Decomposition {
     ) -> Result<Vec<usize>> {
         self.opening_planes.push(plane);
         self.parts[i].cut = Some(Cut { plane, opening });
+        let measures: Vec<Result<Measure>> = pieces.par_iter().map(measure).collect();
         let mut ids = Vec::with_capacity(pieces.len());
-        for p in pieces {
-            ids.push(self.push(p, Some(i))?);
+        for (p, m) in pieces.into_iter().zip(measures) {
+            ids.push(self.push_measured(p, m?, Some(i))?);
         }
         self.parts[i].children = ids.clone();
         Ok(ids)
