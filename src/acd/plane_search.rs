@@ -196,9 +196,11 @@ impl<'s, 'a> Planes<'s, 'a> {
     /// Hoffman & Richards 1984, the paper's [20]): those within [`NARROW`] times the least
     /// cross-section area of a good cut, the nearest to the knot first, then (for equal distances)
     /// the one whose pieces are most nearly convex (the criterion of CoACD's plane search, Wei et
-    /// al. 2022). Planes are assessed in order of area, [`BATCH`] at a time, until one is good and
-    /// the areas pass [`NARROW`] times its area, so hulls are built for a handful of planes only.
-    /// Empty when no plane is good.
+    /// al. 2022). Planes are taken in order of area, [`BATCH`] at a time, until one is good and
+    /// the areas pass [`NARROW`] times its area, so hulls are built for a handful of planes only:
+    /// within a batch, a few at a time (as many as there are threads), and none wider than that
+    /// limit (it could neither be among the narrowest nor lower the limit). Empty when no plane
+    /// is good.
     pub fn narrowest(&self) -> Vec<Candidate> {
         let mut found: Vec<usize> = Vec::new();
         let mut limit = f64::INFINITY;
@@ -207,13 +209,19 @@ impl<'s, 'a> Planes<'s, 'a> {
             if self.planes[batch[0]].area > limit {
                 break;
             }
-            self.assess_all(batch);
-            let good = batch.iter().copied().filter(|&i| self.good(i));
-            let good: Vec<usize> = good.collect();
-            if let Some(least) = good.iter().map(|&i| self.planes[i].area).reduce(f64::min) {
-                limit = limit.min(NARROW * least);
+            for part in batch.chunks(together()) {
+                let open: Vec<usize> = part
+                    .iter()
+                    .copied()
+                    .filter(|&i| self.planes[i].area <= limit)
+                    .collect();
+                self.assess_all(&open);
+                let good: Vec<usize> = open.into_iter().filter(|&i| self.good(i)).collect();
+                if let Some(least) = good.iter().map(|&i| self.planes[i].area).reduce(f64::min) {
+                    limit = limit.min(NARROW * least);
+                }
+                found.extend(good);
             }
-            found.extend(good);
         }
         found.retain(|&i| self.planes[i].area <= limit);
         if found.len() > 1 {
@@ -247,7 +255,7 @@ impl<'s, 'a> Planes<'s, 'a> {
         let mut by_area: Vec<usize> = (0..n).collect();
         by_area.sort_by(|&a, &b| self.planes[a].area.total_cmp(&self.planes[b].area));
         let mut best: Vec<usize> = Vec::new();
-        for batch in by_area.chunks(BATCH) {
+        for batch in by_area.chunks(together()) {
             self.assess_all(batch);
             best.extend(batch.iter().copied().filter(|&i| self.good(i)));
             if best.len() >= TRIED {
@@ -282,7 +290,7 @@ impl<'s, 'a> Planes<'s, 'a> {
             sa.total_cmp(&sb).then(a.cmp(b))
         };
         let mut scored: Vec<usize> = Vec::new();
-        for batch in class.chunks(BATCH) {
+        for batch in class.chunks(together()) {
             if scored.len() >= want {
                 let worst = self.assessed(scored[want - 1]).score();
                 if key(batch[0]).0.total_cmp(&worst).is_gt() {
@@ -352,8 +360,15 @@ fn by_area_then_nearness(scale: f64) -> impl Fn((f64, f64), (f64, f64)) -> std::
 /// (parallel planes through a prism); among them the one leaving the most convex pieces wins.
 const NARROW: f64 = 1.0 + 1e-6;
 
-/// Planes examined together (in parallel) in order of cross-section area.
+/// Planes taken together in order of cross-section area by [`Planes::narrowest`] (its result
+/// depends on it).
 const BATCH: usize = 6;
+
+/// How many planes are assessed or scored at once (in parallel): one per thread. Results do not
+/// depend on it; only how many planes are assessed in vain does.
+fn together() -> usize {
+    rayon::current_num_threads().max(1)
+}
 
 /// A deterministic, evenly strided sample of vertex indices.
 fn sample_vertices(n: usize) -> Vec<u32> {
