@@ -156,18 +156,22 @@ impl<'s, 'a> Planes<'s, 'a> {
     /// Whether plane `i` is a good cut: it leaves no sliver and achieves the goal.
     fn good(&self, i: usize) -> bool {
         let k = self.assessed(i);
-        let achieves = match self.search.goal {
-            Goal::Resolve => k.knot_after <= RESOLVED * self.search.concavity,
-            Goal::OpenHandle => k.pieces == 1,
-            Goal::Separate { .. } => k.separates,
-        };
-        k.bulk >= MIN_BULK && achieves
+        k.bulk >= MIN_BULK
+            && match self.search.goal {
+                Goal::Resolve => k.knot().0 <= RESOLVED * self.search.concavity,
+                Goal::OpenHandle => k.pieces == 1,
+                Goal::Separate { .. } => k.separates,
+            }
     }
 
-    /// Assesses planes `i` in parallel (those not assessed yet).
+    /// Assesses planes `i` in parallel (those not assessed yet), with the hull of the knot's
+    /// piece where [`Planes::good`] needs it.
     fn assess_all(&self, i: &[usize]) {
         i.par_iter().for_each(|&i| {
-            self.assessed(i);
+            let k = self.assessed(i);
+            if k.bulk >= MIN_BULK && self.search.goal == Goal::Resolve {
+                k.knot();
+            }
         });
     }
 
@@ -185,7 +189,7 @@ impl<'s, 'a> Planes<'s, 'a> {
             region: e.region,
             area: e.area,
             score: k.score.get().copied().unwrap_or(f64::NAN),
-            knot_after: k.knot_after,
+            knot_after: k.knot().0,
             bulk: k.bulk,
             pieces: k.pieces,
             separates: k.separates,
@@ -280,6 +284,9 @@ impl<'s, 'a> Planes<'s, 'a> {
     /// order, in that order. Planes are scored in order of the lower bound their knot's piece
     /// gives, until that bound exceeds the `want`-th least score found.
     fn least_scores(&self, mut class: Vec<usize>, want: usize) -> Vec<usize> {
+        class.par_iter().for_each(|&i| {
+            self.assessed(i).knot();
+        });
         let key = |i: usize| (self.assessed(i).score_at_least(), i);
         class.sort_by(|&a, &b| {
             let (ka, kb) = (key(a), key(b));
@@ -441,17 +448,20 @@ fn cube_directions() -> impl Iterator<Item = DVec3> {
 
 /// What cutting a plane's region through the knot would leave.
 struct Assessed {
-    /// The knot's concavity in the piece it would fall in.
-    knot_after: f64,
     /// The smallest piece's volume over area^1.5.
     bulk: f64,
     /// How many pieces.
     pieces: usize,
     /// For [`Goal::Separate`]: the two sides end in different pieces.
     separates: bool,
-    /// 1 − convexity of the knot's piece (its hull over its sampled vertices and the rim), when
-    /// that hull has volume.
-    knot_term: Option<f64>,
+    /// The knot's piece: its volume, its sampled vertices with the rim, and the knot's index
+    /// among them; `None` when they are fewer than 4.
+    knot_piece: Option<(f64, Vec<DVec3>, usize)>,
+    /// The face normal the knot's concavity is measured along, if any.
+    knot_normal: Option<DVec3>,
+    /// The knot's concavity in its piece and 1 − convexity of that piece (when its hull has
+    /// volume), once computed.
+    knot: OnceLock<(f64, Option<f64>)>,
     /// The volume and the sampled vertices with the rim (at least 4 points) of every other piece.
     others: Vec<(f64, Vec<DVec3>)>,
     /// The largest 1 − convexity among the pieces, once computed.
@@ -473,13 +483,28 @@ impl Assessed {
 
     /// A lower bound of [`Assessed::score`] known without building the other pieces' hulls.
     fn score_at_least(&self) -> f64 {
-        self.knot_term.map_or(0.0, |t| t.max(0.0))
+        self.knot().1.map_or(0.0, |t| t.max(0.0))
+    }
+
+    /// The knot's concavity in its piece (0 when the piece has fewer than 4 sampled points) and
+    /// 1 − convexity of the piece when its hull (over the sampled vertices and the rim) has
+    /// volume.
+    fn knot(&self) -> (f64, Option<f64>) {
+        *self.knot.get_or_init(|| {
+            let Some((volume, pts, probe)) = &self.knot_piece else {
+                return (0.0, None);
+            };
+            let (hull_volume, along) =
+                probe_concavity(pts, *probe, self.knot_normal).unwrap_or_default();
+            let term = (hull_volume > 0.0).then(|| 1.0 - (volume / hull_volume).clamp(0.0, 1.0));
+            (along, term)
+        })
     }
 }
 
 /// Examines one plane: the pieces cutting region `region` of its section would leave (vertex
-/// `v` falling in piece `labels[v]`), their bulk, the knot's concavity in its piece (and that
-/// piece's convexity), and the other pieces' sampled vertices for [`Assessed::score`].
+/// `v` falling in piece `labels[v]`), their bulk, and the pieces' sampled vertices, whose hulls
+/// [`Assessed::knot`] and [`Assessed::score`] build when asked.
 fn assess(
     search: &Search,
     section: &Section,
@@ -520,29 +545,27 @@ fn assess(
     let knot_label = labels[knot_vertex];
     let pieces = groups.len();
     let volume_of = |label: u32| volumes.iter().find(|v| v.0 == label).map_or(0.0, |v| v.1);
-    let (mut knot_after, mut knot_term, mut others) = (0.0, None, Vec::new());
+    let (mut knot_piece, mut others) = (None, Vec::new());
     for (label, mut pts) in groups {
         pts.extend_from_slice(&rim);
         if pts.len() < 4 {
             continue;
         }
-        if label != knot_label {
+        if label == knot_label {
+            // The knot is the last sampled point of its group, before the rim.
+            let probe = pts.len() - rim.len() - 1;
+            knot_piece = Some((volume_of(label), pts, probe));
+        } else {
             others.push((volume_of(label), pts));
-            continue;
         }
-        // The knot is the last sampled point of its group, before the rim.
-        let probe = pts.len() - rim.len() - 1;
-        let (hull_volume, along) = probe_concavity(&pts, probe, knot_normal).unwrap_or_default();
-        knot_after = along;
-        knot_term =
-            (hull_volume > 0.0).then(|| 1.0 - (volume_of(label) / hull_volume).clamp(0.0, 1.0));
     }
     Assessed {
-        knot_after,
         bulk,
         pieces,
         separates,
-        knot_term,
+        knot_piece,
+        knot_normal,
+        knot: OnceLock::new(),
         others,
         score: OnceLock::new(),
     }
