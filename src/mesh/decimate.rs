@@ -100,11 +100,13 @@ pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
         .filter_map(|&(a, b)| s.entry(a, b, limit))
         .collect();
     let mut queue = Queue::new(first);
+    let mut around = Vec::new();
     while let Some(Reverse((_, a, b, _, _))) = queue.pop(|e| s.fresh(e)) {
         let p = s.target(a, b).0;
         if s.can_collapse(a, b, p) {
             s.collapse(a, b, p);
-            for w in s.neighbours(a) {
+            s.neighbours(a, &mut around);
+            for &w in &around {
                 if let Some(e) = s.entry(a, w, limit) {
                     queue.push(e);
                 }
@@ -262,15 +264,17 @@ impl State {
         })
     }
 
-    fn neighbours(&self, v: u32) -> Vec<u32> {
-        let mut n: Vec<u32> = self.around[v as usize]
-            .iter()
-            .flat_map(|&t| self.triangles[t as usize])
-            .filter(|&w| w != v)
-            .collect();
+    /// The neighbours of `v` into `n`, increasing.
+    fn neighbours(&self, v: u32, n: &mut Vec<u32>) {
+        n.clear();
+        n.extend(
+            self.around[v as usize]
+                .iter()
+                .flat_map(|&t| self.triangles[t as usize])
+                .filter(|&w| w != v),
+        );
         n.sort_unstable();
         n.dedup();
-        n
     }
 
     fn can_collapse(&mut self, a: u32, b: u32, p: DVec3) -> bool {
@@ -321,7 +325,7 @@ impl State {
             let (n0, n1) = (normal(old), normal(new));
             if n1.length_squared() == 0.0
                 || n0.normalize_or_zero().dot(n1.normalize()) < MIN_TURN_COS
-                || quality(new) < MIN_QUALITY
+                || quality(new, n1) < MIN_QUALITY
             {
                 return false;
             }
@@ -367,13 +371,14 @@ fn normal([a, b, c]: [DVec3; 3]) -> DVec3 {
     (b - a).cross(c - a)
 }
 
-fn quality(t: [DVec3; 3]) -> f64 {
+/// The quality 4√3·area / Σ side² of triangle `t`, whose [`normal`] is `n`.
+fn quality(t: [DVec3; 3], n: DVec3) -> f64 {
     let [a, b, c] = t;
     let sides = (b - a).length_squared() + (c - b).length_squared() + (a - c).length_squared();
     if sides == 0.0 {
         return 0.0;
     }
-    2.0 * 3f64.sqrt() * normal(t).length() / sides
+    2.0 * 3f64.sqrt() * n.length() / sides
 }
 
 #[cfg(test)]
