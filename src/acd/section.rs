@@ -60,6 +60,8 @@ pub struct Section {
     pub edge_point: Vec<u32>,
     /// Crossing points (on the plane).
     pub points: Vec<DVec3>,
+    /// Per crossing point: the edge it lies on.
+    pub point_edge: Vec<u32>,
     /// The loops, as cycles of crossing-point indices.
     pub loops: Vec<Vec<u32>>,
     /// Per crossing point: its loop.
@@ -71,21 +73,41 @@ pub struct Section {
 impl Section {
     /// Cuts `c` (whose edges are `edges`) by `plane`, first moving the plane by a small multiple
     /// of `eps` along its normal so that no vertex is within [`CLEARANCE`] `eps` of it (then every
-    /// crossing is proper, no two crossings coincide, and the loops are simple).
+    /// crossing is proper, no two crossings coincide, and the loops are simple). The section of
+    /// the moved plane is therefore the same section again.
     pub fn new(c: &Component, edges: &Edges, plane: Plane, eps: f64) -> Result<Section> {
-        let plane = nudge(c, plane, CLEARANCE * eps);
+        let plane = nudge(c, plane, CLEARANCE * eps)?;
         let positive: Vec<bool> = c.positions.iter().map(|&p| plane.signed(p) > 0.0).collect();
-        let mut edge_point = vec![NONE; edges.edges.len()];
-        let mut points = Vec::new();
-        for (i, e) in edges.edges.iter().enumerate() {
-            if positive[e.a as usize] != positive[e.b as usize] {
-                let (a, b) = (c.positions[e.a as usize], c.positions[e.b as usize]);
-                let (sa, sb) = (plane.signed(a), plane.signed(b));
-                edge_point[i] = points.len() as u32;
-                points.push(crossing(a, b, sa, sb));
+        // The triangles with corners on both sides, and their sides that cross (numbered in the
+        // order of the edges).
+        let crosses = |e: u32| {
+            let e = &edges.edges[e as usize];
+            positive[e.a as usize] != positive[e.b as usize]
+        };
+        let mut crossed: Vec<usize> = Vec::new();
+        for (t, tri) in c.triangles.iter().enumerate() {
+            let [a, b, d] = tri.map(|v| positive[v as usize]);
+            if a != b || b != d {
+                crossed.push(t);
             }
         }
-        let loops = chain_loops(edges, &edge_point, points.len())?;
+        let mut crossing_edges: Vec<u32> = crossed
+            .iter()
+            .flat_map(|&t| edges.triangle_edges[t])
+            .filter(|&e| crosses(e))
+            .collect();
+        crossing_edges.sort_unstable();
+        crossing_edges.dedup();
+        let mut edge_point = vec![NONE; edges.edges.len()];
+        let mut points = Vec::with_capacity(crossing_edges.len());
+        for &i in &crossing_edges {
+            let e = &edges.edges[i as usize];
+            let (a, b) = (c.positions[e.a as usize], c.positions[e.b as usize]);
+            let (sa, sb) = (plane.signed(a), plane.signed(b));
+            edge_point[i as usize] = points.len() as u32;
+            points.push(crossing(a, b, sa, sb));
+        }
+        let loops = chain_loops(edges, &crossed, &edge_point, points.len())?;
         let mut point_loop = vec![NONE; points.len()];
         for (l, lp) in loops.iter().enumerate() {
             lp.iter().for_each(|&p| point_loop[p as usize] = l as u32);
@@ -96,6 +118,7 @@ impl Section {
             positive,
             edge_point,
             points,
+            point_edge: crossing_edges,
             loops,
             point_loop,
             regions,
@@ -138,23 +161,34 @@ fn crossing(a: DVec3, b: DVec3, sa: f64, sb: f64) -> DVec3 {
     a + (b - a) * (sa / (sa - sb))
 }
 
-/// Moves the plane off the vertices: a vertex on the plane would make a crossing degenerate.
-fn nudge(c: &Component, mut plane: Plane, eps: f64) -> Plane {
+/// Moves the plane off the vertices, so that none is within `eps` of it (a vertex on the plane
+/// would make a crossing degenerate); an error if 64 moves do not clear it.
+fn nudge(c: &Component, mut plane: Plane, eps: f64) -> Result<Plane> {
+    let close = |plane: &Plane| c.positions.iter().any(|&p| plane.signed(p).abs() < eps);
     for k in 0..64 {
-        let close = c.positions.iter().any(|&p| plane.signed(p).abs() < eps);
-        if !close {
-            break;
+        if !close(&plane) {
+            return Ok(plane);
         }
         // Alternate sides with growing steps so the plane stays where it was asked to be.
         let step = eps * (1.5 + k as f64) * if k % 2 == 0 { 1.0 } else { -1.0 };
         plane.offset += step;
     }
-    plane
+    if close(&plane) {
+        return Err(Error::InvalidInput(
+            "cross-section: no plane near the one asked for clears the vertices".into(),
+        ));
+    }
+    Ok(plane)
 }
 
-/// Links the segments the plane cuts in each crossed triangle into closed loops. On a closed
-/// manifold every crossing point has exactly two segments.
-fn chain_loops(edges: &Edges, edge_point: &[u32], n: usize) -> Result<Vec<Vec<u32>>> {
+/// Links the segments the plane cuts in each of the `crossed` triangles (in increasing order) into
+/// closed loops. On a closed manifold every crossing point has exactly two segments.
+fn chain_loops(
+    edges: &Edges,
+    crossed: &[usize],
+    edge_point: &[u32],
+    n: usize,
+) -> Result<Vec<Vec<u32>>> {
     let mut next = vec![[NONE; 2]; n];
     let mut link = |a: u32, b: u32| -> Result<()> {
         for (x, y) in [(a, b), (b, a)] {
@@ -170,7 +204,8 @@ fn chain_loops(edges: &Edges, edge_point: &[u32], n: usize) -> Result<Vec<Vec<u3
         }
         Ok(())
     };
-    for sides in &edges.triangle_edges {
+    for &t in crossed {
+        let sides = &edges.triangle_edges[t];
         let mut crossings = [NONE; 3];
         let mut count = 0;
         for &e in sides {

@@ -19,6 +19,7 @@
 use super::Mesh;
 use crate::error::Result;
 use glam::{DMat3, DVec3};
+use rayon::prelude::*;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -91,26 +92,85 @@ pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
     }
     let mut s = State::new(mesh);
     let limit = max_error * max_error;
-    let mut heap = BinaryHeap::new();
-    for (a, b) in s.edges() {
-        s.push(&mut heap, a, b);
-    }
-    while let Some(Reverse((cost, a, b, va, vb))) = heap.pop() {
-        if s.version[a as usize] != va || s.version[b as usize] != vb {
-            continue;
-        }
-        if f64::from_bits(cost) > limit {
-            break;
-        }
+    // Collapses dearer than the limit are never taken, and the cheaper ones all come first, so
+    // they are not queued at all.
+    let first: Vec<Entry> = s
+        .edges()
+        .par_iter()
+        .filter_map(|&(a, b)| s.entry(a, b, limit))
+        .collect();
+    let mut queue = Queue::new(first);
+    let mut around = Vec::new();
+    while let Some(Reverse((_, a, b, _, _))) = queue.pop(|e| s.fresh(e)) {
         let p = s.target(a, b).0;
         if s.can_collapse(a, b, p) {
             s.collapse(a, b, p);
-            for w in s.neighbours(a) {
-                s.push(&mut heap, a, w);
+            s.neighbours(a, &mut around);
+            for &w in &around {
+                if let Some(e) = s.entry(a, w, limit) {
+                    queue.push(e);
+                }
             }
         }
     }
     s.finish()
+}
+
+/// The queued collapses, cheapest first: a binary heap of those up to a cost bound, and the dearer
+/// ones unsorted beside it, moved into the heap (the stale ones dropped) only when the heap runs
+/// out. The heap stays small enough for the caches, and most stale entries never enter it.
+struct Queue {
+    heap: BinaryHeap<Entry>,
+    /// The heap holds the entries whose cost (as bits) is at most this, `later` the others.
+    bound: Option<u64>,
+    later: Vec<Entry>,
+}
+
+/// The least share of the entries waiting that is moved into the heap when it runs out.
+const MOVED: usize = 4;
+
+impl Queue {
+    fn new(entries: Vec<Entry>) -> Queue {
+        Queue {
+            heap: BinaryHeap::new(),
+            bound: None,
+            later: entries,
+        }
+    }
+
+    fn push(&mut self, e: Entry) {
+        if self.bound.is_some_and(|b| e.0 .0 <= b) {
+            self.heap.push(e);
+        } else {
+            self.later.push(e);
+        }
+    }
+
+    /// The cheapest entry that is `fresh` (stale entries may be dropped unseen).
+    fn pop(&mut self, fresh: impl Fn(&Entry) -> bool) -> Option<Entry> {
+        loop {
+            while let Some(e) = self.heap.pop() {
+                if fresh(&e) {
+                    return Some(e);
+                }
+            }
+            self.later.retain(|e| fresh(e));
+            if self.later.is_empty() {
+                return None;
+            }
+            let k = (self.later.len() / MOVED).min(self.later.len() - 1);
+            let bound = self.later.select_nth_unstable_by_key(k, |e| e.0 .0).1 .0 .0;
+            self.bound = Some(bound);
+            let heap = &mut self.heap;
+            self.later.retain(|&e| {
+                let now = e.0 .0 <= bound;
+                if now {
+                    heap.push(e);
+                }
+                !now
+            });
+        }
+    }
 }
 
 struct State {
@@ -156,6 +216,12 @@ impl State {
         }
     }
 
+    /// Whether the vertices of entry `e` are as they were when it was queued.
+    fn fresh(&self, e: &Entry) -> bool {
+        let (_, a, b, va, vb) = e.0;
+        self.version[a as usize] == va && self.version[b as usize] == vb
+    }
+
     /// Every edge once, as (smaller, larger) vertex.
     fn edges(&self) -> Vec<(u32, u32)> {
         let mut e: Vec<(u32, u32)> = self
@@ -163,7 +229,7 @@ impl State {
             .iter()
             .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
             .collect();
-        e.sort_unstable();
+        e.par_sort_unstable();
         e.dedup();
         e
     }
@@ -183,27 +249,32 @@ impl State {
         best
     }
 
-    fn push(&self, heap: &mut BinaryHeap<Entry>, a: u32, b: u32) {
+    /// The queue entry of the collapse of edge a–b, unless its error exceeds `limit`.
+    fn entry(&self, a: u32, b: u32, limit: f64) -> Option<Entry> {
         let (a, b) = (a.min(b), a.max(b));
         let cost = self.target(a, b).1;
-        heap.push(Reverse((
-            cost.to_bits(),
-            a,
-            b,
-            self.version[a as usize],
-            self.version[b as usize],
-        )));
+        (cost <= limit).then(|| {
+            Reverse((
+                cost.to_bits(),
+                a,
+                b,
+                self.version[a as usize],
+                self.version[b as usize],
+            ))
+        })
     }
 
-    fn neighbours(&self, v: u32) -> Vec<u32> {
-        let mut n: Vec<u32> = self.around[v as usize]
-            .iter()
-            .flat_map(|&t| self.triangles[t as usize])
-            .filter(|&w| w != v)
-            .collect();
+    /// The neighbours of `v` into `n`, increasing.
+    fn neighbours(&self, v: u32, n: &mut Vec<u32>) {
+        n.clear();
+        n.extend(
+            self.around[v as usize]
+                .iter()
+                .flat_map(|&t| self.triangles[t as usize])
+                .filter(|&w| w != v),
+        );
         n.sort_unstable();
         n.dedup();
-        n
     }
 
     fn can_collapse(&mut self, a: u32, b: u32, p: DVec3) -> bool {
@@ -254,7 +325,7 @@ impl State {
             let (n0, n1) = (normal(old), normal(new));
             if n1.length_squared() == 0.0
                 || n0.normalize_or_zero().dot(n1.normalize()) < MIN_TURN_COS
-                || quality(new) < MIN_QUALITY
+                || quality(new, n1) < MIN_QUALITY
             {
                 return false;
             }
@@ -300,13 +371,14 @@ fn normal([a, b, c]: [DVec3; 3]) -> DVec3 {
     (b - a).cross(c - a)
 }
 
-fn quality(t: [DVec3; 3]) -> f64 {
+/// The quality 4√3·area / Σ side² of triangle `t`, whose [`normal`] is `n`.
+fn quality(t: [DVec3; 3], n: DVec3) -> f64 {
     let [a, b, c] = t;
     let sides = (b - a).length_squared() + (c - b).length_squared() + (a - c).length_squared();
     if sides == 0.0 {
         return 0.0;
     }
-    2.0 * 3f64.sqrt() * normal(t).length() / sides
+    2.0 * 3f64.sqrt() * n.length() / sides
 }
 
 #[cfg(test)]
@@ -360,6 +432,28 @@ mod tests {
         facts_ok(&d);
         assert_eq!(d.facts().genus, Some(1));
         assert!(d.triangles().len() < torus.triangles().len());
+    }
+
+    #[test]
+    fn the_queue_gives_the_fresh_entries_cheapest_first() {
+        let hash = |i: u64| i.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40;
+        let entry = |i: u64| Reverse((hash(i) % 500, (hash(i + 7) % 5) as u32, i as u32, 0, 0));
+        let fresh = |e: &Entry| e.0 .2 % 7 != 3;
+        let mut queue = Queue::new((0..3000).map(entry).collect());
+        let mut heap: BinaryHeap<Entry> = (0..3000).map(entry).collect();
+        for i in 3000..6000 {
+            // Pushes between pops, cheaper and dearer than what has been taken.
+            let (e, h) = (
+                queue.pop(fresh),
+                std::iter::from_fn(|| heap.pop()).find(fresh),
+            );
+            assert_eq!(e, h);
+            queue.push(entry(i));
+            heap.push(entry(i));
+        }
+        let rest: Vec<Entry> = std::iter::from_fn(|| queue.pop(fresh)).collect();
+        let expected: Vec<Entry> = std::iter::from_fn(|| heap.pop()).filter(fresh).collect();
+        assert_eq!(rest, expected);
     }
 
     #[test]
