@@ -158,10 +158,13 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
     })
 }
 
-/// The hull and centroids of each part, computed once.
+/// The hull and centroids of each part, computed once; and its last local skeleton with the
+/// opening centroids it was made for (a part keeps its openings from level to level until a
+/// neighbour's cut splits one of them, so most local skeletons are made once).
 #[derive(Default)]
 struct ShapeCache {
     shapes: HashMap<usize, PartShape>,
+    locals: HashMap<usize, (Vec<DVec3>, LocalSkeleton)>,
 }
 
 struct PartShape {
@@ -201,16 +204,27 @@ fn level_skeleton(
         weights: opts.weights,
     };
     let mut locals = HashMap::new();
+    let ShapeCache {
+        shapes: part_shapes,
+        locals: made,
+    } = shapes;
     let skeleton = Skeleton::assemble(d, parts, |p, openings| {
-        let s = &shapes.shapes[&p];
-        let shape = ComponentShape {
-            centroid: s.centroid,
-            hull_centroid: s.hull_centroid,
-            hull: (&s.hull.0, &s.hull.1),
-            openings,
-            component: &d.parts[p].component,
+        let local = match made.get(&p) {
+            Some((o, local)) if o.as_slice() == openings => local.clone(),
+            _ => {
+                let s = &part_shapes[&p];
+                let shape = ComponentShape {
+                    centroid: s.centroid,
+                    hull_centroid: s.hull_centroid,
+                    hull: (&s.hull.0, &s.hull.1),
+                    openings,
+                    component: &d.parts[p].component,
+                };
+                let local = local_skeleton(&shape, &params);
+                made.insert(p, (openings.to_vec(), local.clone()));
+                local
+            }
         };
-        let local = local_skeleton(&shape, &params);
         locals.insert(p, local.clone());
         local
     });
