@@ -600,13 +600,31 @@ pub(crate) fn save(mut b: Builder, out: &Path) -> Result<()> {
     }
 }
 
-/// Writes `bytes` to a temporary file beside `path`, then renames it into place.
+/// Writes `bytes` to a temporary file beside `path`, then renames it into place; a `path` that
+/// is a device or a pipe (`-o /dev/null`) is written in place instead.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     persist(stage(path, bytes)?, path)
 }
 
-/// A temporary file in `path`'s folder holding `bytes` (deleted if dropped before [`persist`]).
-fn stage(path: &Path, bytes: &[u8]) -> Result<tempfile::NamedTempFile> {
+/// Output staged for [`persist`]: a temporary file in the target's folder, or, when the target
+/// exists and is not a regular file (a device such as `/dev/null`, a named pipe), the bytes
+/// themselves, to be written into it: renaming over a device would replace the device by a file.
+enum Staged {
+    Temporary(tempfile::NamedTempFile),
+    InPlace(Vec<u8>),
+}
+
+/// Whether `path` exists and is neither a regular file nor a folder.
+fn special(path: &Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+}
+
+/// `bytes` staged for `path`: a temporary file in `path`'s folder (deleted if dropped before
+/// [`persist`]), or the bytes for a device or pipe.
+fn stage(path: &Path, bytes: &[u8]) -> Result<Staged> {
+    if special(path) {
+        return Ok(Staged::InPlace(bytes.to_vec()));
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -618,11 +636,53 @@ fn stage(path: &Path, bytes: &[u8]) -> Result<tempfile::NamedTempFile> {
     builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
     let mut tmp = builder.tempfile_in(dir).map_err(|e| Error::io(dir, e))?;
     tmp.write_all(bytes).map_err(|e| Error::io(path, e))?;
-    Ok(tmp)
+    Ok(Staged::Temporary(tmp))
 }
 
-/// Renames a staged file to `path`; on failure the temporary file is deleted.
-fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> Result<()> {
-    tmp.persist(path).map_err(|e| Error::io(path, e.error))?;
-    Ok(())
+/// Puts staged output at `path`: renames the temporary file into place (on failure it is
+/// deleted), or writes the bytes into the device or pipe.
+fn persist(staged: Staged, path: &Path) -> Result<()> {
+    match staged {
+        Staged::Temporary(tmp) => tmp
+            .persist(path)
+            .map(drop)
+            .map_err(|e| Error::io(path, e.error)),
+        Staged::InPlace(bytes) => std::fs::write(path, bytes).map_err(|e| Error::io(path, e)),
+    }
+}
+
+#[cfg(all(test, unix))]
+mod tests {
+    use super::*;
+    use std::os::unix::fs::FileTypeExt;
+
+    #[test]
+    fn writing_to_a_device_leaves_the_device_in_place() {
+        // `-o /dev/null` discards the output; renaming a temporary file over it would turn the
+        // device into a regular file that every later process on the machine writes into.
+        let null = Path::new("/dev/null");
+        if !std::fs::metadata(null).is_ok_and(|m| m.file_type().is_char_device()) {
+            eprintln!("NOTICE: skipping, /dev/null is not a character device here");
+            return;
+        }
+        write_atomically(null, b"discarded").unwrap();
+        assert!(std::fs::metadata(null)
+            .unwrap()
+            .file_type()
+            .is_char_device());
+    }
+
+    #[test]
+    fn a_regular_file_is_replaced_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.json");
+        std::fs::write(&path, b"an older and longer content").unwrap();
+        write_atomically(&path, b"new").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no temporary left"
+        );
+    }
 }
