@@ -88,13 +88,13 @@ pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
     let facts = mesh.facts();
     let small = mesh.triangles().len() <= opts.max_exact_triangles;
     if small && clean(&facts) && closed_shells_apart(mesh) {
-        return finish(smoothed(mesh, opts)?, SolidKind::Exact, true);
+        return finish(smoothed(mesh.clone(), opts)?, SolidKind::Exact, true);
     }
     if small && facts.non_manifold_edges == 0 && facts.orientable {
         if let Some((filled, holes)) = fill_holes(mesh, opts.max_hole * mesh.size()) {
             if clean(&filled.facts()) && closed_shells_apart(&filled) {
                 return finish(
-                    smoothed(&filled, opts)?,
+                    smoothed(filled, opts)?,
                     SolidKind::HolesFilled { holes },
                     true,
                 );
@@ -122,10 +122,10 @@ pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
 
 /// `mesh` with its surface noise filtered out ([`denoise`]) when the options ask for it; the proxy
 /// needs no filter, its voxels are coarser than the noise.
-fn smoothed(mesh: &Mesh, opts: &SolidOptions) -> Result<Mesh> {
+fn smoothed(mesh: Mesh, opts: &SolidOptions) -> Result<Mesh> {
     match &opts.denoise {
-        Some(filter) => Mesh::new(denoise(mesh, filter)?, mesh.triangles().to_vec()),
-        None => Ok(mesh.clone()),
+        Some(filter) => Mesh::new(denoise(&mesh, filter)?, mesh.triangles().to_vec()),
+        None => Ok(mesh),
     }
 }
 
