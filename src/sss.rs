@@ -6,12 +6,14 @@
 //! its skeleton S_k, from the coarsest S_0 to the final S_N (multi-resolution skeletons).
 
 use crate::acd::measure::hull_mesh;
+use crate::acd::tree::PlannedSplit;
 use crate::acd::Decomposition;
 use crate::error::Result;
 use crate::quality::{self, QualityMeasure};
 use crate::skeleton::local::{local_skeleton, ComponentShape, LocalParams, LocalSkeleton, Method};
 use crate::skeleton::{MatchWeights, Skeleton};
 use glam::DVec3;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// Options of SSS; the defaults are the paper's (principal axis, convexity, τ = 0.3).
@@ -110,14 +112,15 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
         skeletons.push(skeleton);
         done.resize(d.parts.len(), false);
         errors.resize(d.parts.len(), f64::NAN);
-        let mut next = Vec::with_capacity(frontier.len() * 2);
-        let mut changed = false;
-        for &p in &frontier {
+        // Which parts are good enough (Algorithm 4.2), then the cuts of all the others, found at
+        // once (one part's cut does not depend on another's) and made in the frontier's order, so
+        // opening ids and results are as if the parts were cut one after another.
+        let mut cut_it = vec![false; frontier.len()];
+        for (k, &p) in frontier.iter().enumerate() {
             let part = &d.parts[p];
             let err = quality::error(opts.measure, &part.component, &part.measure, &locals[&p]);
             errors[p] = err;
             if done[p] {
-                next.push(p);
                 continue;
             }
             // A part shorter than a link cannot hold a bone of its own: cutting it would only
@@ -127,17 +130,26 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
             let small = part.measure.volume < opts.min_volume * total || short;
             let closed_up = part.genus == 0 && !d.has_self_opening(p);
             let deep = opts.max_concavity > 0.0 && d.relative_concavity(p) > opts.max_concavity;
-            let acceptable = (err <= opts.tau && closed_up && !deep) || small;
+            cut_it[k] = !((err <= opts.tau && closed_up && !deep) || small);
+        }
+        let mut planned: Vec<Option<Result<Option<PlannedSplit>>>> = frontier
+            .par_iter()
+            .zip(&cut_it)
+            .map(|(&p, &cut)| cut.then(|| d.plan_split(p)))
+            .collect();
+        let mut next = Vec::with_capacity(frontier.len() * 2);
+        let mut changed = false;
+        for (k, &p) in frontier.iter().enumerate() {
             let room = d.leaves().len() < opts.max_parts;
-            if acceptable || !room {
+            let Some(plan) = planned[k].take().filter(|_| room) else {
                 done[p] = true;
                 next.push(p);
                 continue;
-            }
-            match d.split(p)? {
-                Some(children) => {
+            };
+            match plan? {
+                Some(split) => {
                     changed = true;
-                    next.extend(children);
+                    next.extend(d.make_split(split)?);
                 }
                 None => {
                     done[p] = true;
@@ -174,17 +186,27 @@ struct PartShape {
 }
 
 impl ShapeCache {
-    fn get(&mut self, d: &Decomposition, p: usize) -> Result<&PartShape> {
-        if let std::collections::hash_map::Entry::Vacant(slot) = self.shapes.entry(p) {
-            let c = &d.parts[p].component;
-            let (verts, tris, hull_centroid) = hull_mesh(&c.positions)?;
-            slot.insert(PartShape {
-                centroid: c.centroid(),
-                hull_centroid,
-                hull: (verts, tris),
-            });
-        }
-        Ok(&self.shapes[&p])
+    /// Makes the shapes of `parts` not made yet (in parallel: each is one part's hull).
+    fn fill(&mut self, d: &Decomposition, parts: &[usize]) -> Result<()> {
+        let missing: Vec<usize> = parts
+            .iter()
+            .copied()
+            .filter(|p| !self.shapes.contains_key(p))
+            .collect();
+        let made = missing
+            .par_iter()
+            .map(|&p| {
+                let c = &d.parts[p].component;
+                let (verts, tris, hull_centroid) = hull_mesh(&c.positions)?;
+                Ok(PartShape {
+                    centroid: c.centroid(),
+                    hull_centroid,
+                    hull: (verts, tris),
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        self.shapes.extend(missing.into_iter().zip(made));
+        Ok(())
     }
 }
 
@@ -195,9 +217,7 @@ fn level_skeleton(
     opts: &SssOptions,
     shapes: &mut ShapeCache,
 ) -> Result<(Skeleton, HashMap<usize, LocalSkeleton>)> {
-    for &p in parts {
-        shapes.get(d, p)?;
-    }
+    shapes.fill(d, parts)?;
     let params = LocalParams {
         method: opts.method,
         min_link: opts.min_link * d.diagonal,

@@ -168,3 +168,44 @@ fn every_sample_decomposes_and_every_vertex_is_assigned() {
         assert!(s.mesh.positions().len() == leaf.len(), "{name}");
     }
 }
+
+#[test]
+fn cuts_planned_together_are_the_cuts_made_one_after_another() {
+    // SSS finds the cuts of a level's parts at once and makes them in order; the tree must be the
+    // one splitting the parts in turn gives, opening ids included.
+    let mesh = shapes::stick_figure();
+    let s = solid(&mesh, &SolidOptions::default()).expect("solid");
+    let mut one_by_one = s
+        .decomposition(mesh.bbox().diagonal())
+        .expect("decomposition");
+    let first = one_by_one
+        .split(0)
+        .expect("split")
+        .expect("the root can be cut");
+    let mut together = one_by_one.clone();
+    for &p in &first {
+        one_by_one.split(p).expect("split");
+    }
+    let plans: Vec<_> = first
+        .iter()
+        .map(|&p| together.plan_split(p).expect("plan"))
+        .collect();
+    for plan in plans.into_iter().flatten() {
+        together.make_split(plan).expect("make");
+    }
+    assert!(
+        one_by_one.parts.len() > 1 + first.len(),
+        "the pieces were cut again"
+    );
+    assert_eq!(one_by_one.parts.len(), together.parts.len());
+    assert_eq!(one_by_one.opening_planes, together.opening_planes);
+    for (a, b) in one_by_one.parts.iter().zip(&together.parts) {
+        assert_eq!(a.parent, b.parent);
+        assert_eq!(a.children, b.children);
+        assert_eq!(a.cut, b.cut);
+        assert_eq!(a.component.triangles, b.component.triangles);
+        assert_eq!(a.component.tags, b.component.tags);
+        assert_eq!(a.component.positions, b.component.positions);
+    }
+    together.validate().expect("valid tree");
+}

@@ -31,6 +31,19 @@ pub struct Part {
     pub cut: Option<Cut>,
 }
 
+/// The tag of the caps of a cut found but not made yet ([`Decomposition::plan_split`]): no opening
+/// has that id ([`super::component::SURFACE`] is `u32::MAX`).
+const PLANNED: u32 = u32::MAX - 1;
+
+/// A cut of a part found by [`Decomposition::plan_split`]: its plane, and its pieces with their
+/// measures (caps tagged [`PLANNED`] until the cut is made).
+#[derive(Clone, Debug)]
+pub struct PlannedSplit {
+    part: usize,
+    plane: Plane,
+    pieces: Vec<(Component, Measure)>,
+}
+
 /// A cut made in a part: its plane and the opening it created.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cut {
@@ -118,14 +131,55 @@ impl Decomposition {
     /// Cuts leaf `i` at its knot with the best candidate plane (see [`super::plane_search`]) and
     /// returns the new parts; `Ok(None)` if no candidate cut could be made.
     pub fn split(&mut self, i: usize) -> Result<Option<Vec<usize>>> {
+        match self.plan_split(i)? {
+            Some(planned) => self.make_split(planned).map(Some),
+            None => Ok(None),
+        }
+    }
+
+    /// The cut [`Decomposition::split`] would make in leaf `i`, found without changing the
+    /// decomposition, so the cuts of several leaves can be found at once (in parallel): the cut of
+    /// one leaf does not depend on another's. `Ok(None)` if no candidate cut could be made.
+    pub fn plan_split(&self, i: usize) -> Result<Option<PlannedSplit>> {
+        if !self.parts[i].children.is_empty() {
+            return Err(Error::Internal(format!("part {i} is already split")));
+        }
+        let Some((plane, pieces)) = self.find_cut(i, PLANNED)? else {
+            return Ok(None);
+        };
+        let measures = pieces.par_iter().map(measure).collect::<Result<Vec<_>>>()?;
+        Ok(Some(PlannedSplit {
+            part: i,
+            plane,
+            pieces: pieces.into_iter().zip(measures).collect(),
+        }))
+    }
+
+    /// Makes a cut found by [`Decomposition::plan_split`]: its caps get the next opening id, and
+    /// its pieces become the part's children, which are returned.
+    pub fn make_split(&mut self, planned: PlannedSplit) -> Result<Vec<usize>> {
+        let PlannedSplit {
+            part: i,
+            plane,
+            pieces,
+        } = planned;
         if !self.parts[i].children.is_empty() {
             return Err(Error::Internal(format!("part {i} is already split")));
         }
         let opening = self.opening_planes.len() as u32;
-        match self.find_cut(i, opening)? {
-            Some((plane, pieces)) => self.adopt(i, plane, opening, pieces).map(Some),
-            None => Ok(None),
+        self.opening_planes.push(plane);
+        self.parts[i].cut = Some(Cut { plane, opening });
+        let mut ids = Vec::with_capacity(pieces.len());
+        for (mut piece, m) in pieces {
+            piece
+                .tags
+                .iter_mut()
+                .filter(|t| **t == PLANNED)
+                .for_each(|t| *t = opening);
+            ids.push(self.push_measured(piece, m, Some(i))?);
         }
+        self.parts[i].children = ids.clone();
+        Ok(ids)
     }
 
     /// The cut of part `i` and its pieces (caps tagged `opening`), if one can be made. A handle is
@@ -201,25 +255,6 @@ impl Decomposition {
                     .total_cmp(&c.positions[b].distance(centre))
             })
             .unwrap_or(0)
-    }
-
-    /// Records the cut of part `i` and adds its pieces as children.
-    fn adopt(
-        &mut self,
-        i: usize,
-        plane: Plane,
-        opening: u32,
-        pieces: Vec<Component>,
-    ) -> Result<Vec<usize>> {
-        self.opening_planes.push(plane);
-        self.parts[i].cut = Some(Cut { plane, opening });
-        let measures: Vec<Result<Measure>> = pieces.par_iter().map(measure).collect();
-        let mut ids = Vec::with_capacity(pieces.len());
-        for (p, m) in pieces.into_iter().zip(measures) {
-            ids.push(self.push_measured(p, m?, Some(i))?);
-        }
-        self.parts[i].children = ids.clone();
-        Ok(ids)
     }
 
     /// For every vertex of the solid, the leaf that holds it.
