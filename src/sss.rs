@@ -223,32 +223,36 @@ fn level_skeleton(
         min_link: opts.min_link * d.diagonal,
         weights: opts.weights,
     };
-    let mut locals = HashMap::new();
     let ShapeCache {
         shapes: part_shapes,
         locals: made,
     } = shapes;
-    let skeleton = Skeleton::assemble(d, parts, |p, openings| {
-        let local = match made.get(&p) {
-            Some((o, local)) if o.as_slice() == openings => local.clone(),
-            _ => {
-                let s = &part_shapes[&p];
-                let shape = ComponentShape {
-                    centroid: s.centroid,
-                    hull_centroid: s.hull_centroid,
-                    hull: (&s.hull.0, &s.hull.1),
-                    openings,
-                    component: &d.parts[p].component,
-                };
-                let local = local_skeleton(&shape, &params);
-                made.insert(p, (openings.to_vec(), local.clone()));
-                local
-            }
-        };
-        locals.insert(p, local.clone());
-        local
+    let (mut skeleton, made_now) = Skeleton::assemble(d, parts, |p, openings| match made.get(&p) {
+        Some((o, local)) if o.as_slice() == openings => local.clone(),
+        _ => {
+            let s = &part_shapes[&p];
+            let shape = ComponentShape {
+                centroid: s.centroid,
+                hull_centroid: s.hull_centroid,
+                hull: (&s.hull.0, &s.hull.1),
+                openings,
+                component: &d.parts[p].component,
+            };
+            local_skeleton(&shape, &params)
+        }
     });
-    let mut skeleton = skeleton;
+    // Keep each part's local skeleton with the opening centroids it was made for.
+    let mut locals = HashMap::new();
+    for (&p, local) in parts.iter().zip(made_now) {
+        let openings: Vec<DVec3> = skeleton
+            .openings
+            .iter()
+            .filter(|o| o.components.contains(&p))
+            .map(|o| o.centroid)
+            .collect();
+        made.insert(p, (openings, local.clone()));
+        locals.insert(p, local);
+    }
     let surface = |p: usize| d.parts[p].component.positions.clone();
     skeleton.prune_spurs(surface);
     skeleton.merge_junctions(surface);

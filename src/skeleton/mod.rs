@@ -12,6 +12,7 @@ pub use matching::MatchWeights;
 
 use crate::acd::{Decomposition, Opening};
 use glam::DVec3;
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// What a skeleton node stands for.
@@ -43,12 +44,13 @@ pub struct Skeleton {
 
 impl Skeleton {
     /// Joins the local skeletons of `parts` (a partition of the solid) at their openings' centroids.
-    /// `local` extracts the local skeleton of a part given its opening centroids.
+    /// `local` extracts the local skeleton of a part given its opening centroids; the parts' are
+    /// extracted in parallel, and returned too, in the order of `parts`.
     pub fn assemble(
         d: &Decomposition,
         parts: &[usize],
-        mut local: impl FnMut(usize, &[DVec3]) -> local::LocalSkeleton,
-    ) -> Skeleton {
+        local: impl Fn(usize, &[DVec3]) -> local::LocalSkeleton + Sync,
+    ) -> (Skeleton, Vec<local::LocalSkeleton>) {
         let openings = d.openings(parts);
         let mut s = Skeleton {
             joints: openings.iter().map(|o| o.centroid).collect(),
@@ -56,12 +58,24 @@ impl Skeleton {
             parts: parts.to_vec(),
             ..Default::default()
         };
-        for &part in parts {
-            let incident: Vec<usize> = (0..openings.len())
-                .filter(|&o| openings[o].components.contains(&part))
-                .collect();
-            let centroids: Vec<DVec3> = incident.iter().map(|&o| openings[o].centroid).collect();
-            let ls = local(part, &centroids);
+        let incident: Vec<Vec<usize>> = parts
+            .iter()
+            .map(|part| {
+                (0..openings.len())
+                    .filter(|&o| openings[o].components.contains(part))
+                    .collect()
+            })
+            .collect();
+        let locals: Vec<local::LocalSkeleton> = parts
+            .par_iter()
+            .zip(&incident)
+            .map(|(&part, incident)| {
+                let centroids: Vec<DVec3> =
+                    incident.iter().map(|&o| openings[o].centroid).collect();
+                local(part, &centroids)
+            })
+            .collect();
+        for ((&part, incident), ls) in parts.iter().zip(&incident).zip(&locals) {
             let global: Vec<usize> = (0..ls.nodes.len())
                 .map(|k| {
                     if k < incident.len() {
@@ -73,7 +87,7 @@ impl Skeleton {
                     }
                 })
                 .collect();
-            for [a, b] in ls.bones {
+            for &[a, b] in &ls.bones {
                 if global[a] != global[b] {
                     s.bones.push([global[a], global[b]]);
                     s.bone_parts.push(part);
@@ -81,7 +95,7 @@ impl Skeleton {
             }
         }
         s.openings = openings;
-        s
+        (s, locals)
     }
 
     /// The degree of every node.
