@@ -283,8 +283,9 @@ fn every_sample_gives_one_connected_skeleton_per_solid_with_joints_inside() {
             "{name}: {} joints, {outside} outside the solid",
             sk.joints.len()
         );
-        assert!(
-            outside * 10 <= sk.joints.len(),
+        assert_eq!(
+            outside,
+            0,
             "{name}: {outside} of {} joints outside",
             sk.joints.len()
         );
