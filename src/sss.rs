@@ -5,7 +5,6 @@
 //! in turn. Each round of the recursion is a level: the partition of the solid at that level and
 //! its skeleton S_k, from the coarsest S_0 to the final S_N (multi-resolution skeletons).
 
-use crate::acd::measure::hull_mesh;
 use crate::acd::tree::PlannedSplit;
 use crate::acd::Decomposition;
 use crate::error::Result;
@@ -98,7 +97,7 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
         .filter(|p| p.parent.is_none())
         .map(|p| p.measure.volume)
         .sum();
-    let mut shapes = ShapeCache::default();
+    let mut made = LocalCache::default();
     let mut frontier: Vec<usize> = (0..d.parts.len())
         .filter(|&i| d.parts[i].parent.is_none())
         .collect();
@@ -107,7 +106,7 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
     let mut skeletons = Vec::new();
     let mut errors = vec![f64::NAN; d.parts.len()];
     loop {
-        let (skeleton, locals) = level_skeleton(&d, &frontier, opts, &mut shapes)?;
+        let (skeleton, locals) = level_skeleton(&d, &frontier, opts, &mut made)?;
         levels.push(frontier.clone());
         skeletons.push(skeleton);
         done.resize(d.parts.len(), false);
@@ -170,73 +169,33 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
     })
 }
 
-/// The hull and centroids of each part, computed once; and its last local skeleton with the
-/// opening centroids it was made for (a part keeps its openings from level to level until a
-/// neighbour's cut splits one of them, so most local skeletons are made once).
-#[derive(Default)]
-struct ShapeCache {
-    shapes: HashMap<usize, PartShape>,
-    locals: HashMap<usize, (Vec<DVec3>, LocalSkeleton)>,
-}
-
-struct PartShape {
-    centroid: DVec3,
-    hull_centroid: DVec3,
-    hull: (Vec<DVec3>, Vec<[u32; 3]>),
-}
-
-impl ShapeCache {
-    /// Makes the shapes of `parts` not made yet (in parallel: each is one part's hull).
-    fn fill(&mut self, d: &Decomposition, parts: &[usize]) -> Result<()> {
-        let missing: Vec<usize> = parts
-            .iter()
-            .copied()
-            .filter(|p| !self.shapes.contains_key(p))
-            .collect();
-        let made = missing
-            .par_iter()
-            .map(|&p| {
-                let c = &d.parts[p].component;
-                let (verts, tris, hull_centroid) = hull_mesh(&c.positions)?;
-                Ok(PartShape {
-                    centroid: c.centroid(),
-                    hull_centroid,
-                    hull: (verts, tris),
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
-        self.shapes.extend(missing.into_iter().zip(made));
-        Ok(())
-    }
-}
+/// Each part's last local skeleton, with the opening centroids it was made for (a part keeps its
+/// openings from level to level until a neighbour's cut splits one of them, so most local
+/// skeletons are made once).
+type LocalCache = HashMap<usize, (Vec<DVec3>, LocalSkeleton)>;
 
 /// The skeleton of a partition, and the local skeleton of each of its parts.
 fn level_skeleton(
     d: &Decomposition,
     parts: &[usize],
     opts: &SssOptions,
-    shapes: &mut ShapeCache,
+    made: &mut LocalCache,
 ) -> Result<(Skeleton, HashMap<usize, LocalSkeleton>)> {
-    shapes.fill(d, parts)?;
     let params = LocalParams {
         method: opts.method,
         min_link: opts.min_link * d.diagonal,
         weights: opts.weights,
     };
-    let ShapeCache {
-        shapes: part_shapes,
-        locals: made,
-    } = shapes;
     let (mut skeleton, made_now) = Skeleton::assemble(d, parts, |p, openings| match made.get(&p) {
         Some((o, local)) if o.as_slice() == openings => local.clone(),
         _ => {
-            let s = &part_shapes[&p];
+            let part = &d.parts[p];
             let shape = ComponentShape {
-                centroid: s.centroid,
-                hull_centroid: s.hull_centroid,
-                hull: (&s.hull.0, &s.hull.1),
+                centroid: part.component.centroid(),
+                hull_centroid: part.hull.centroid,
+                hull: (&part.hull.vertices, &part.hull.triangles),
                 openings,
-                component: &d.parts[p].component,
+                component: &part.component,
             };
             local_skeleton(&shape, &params)
         }

@@ -55,8 +55,24 @@ impl Measure {
     }
 }
 
+/// A component's convex hull H_C as a mesh: what its local skeleton is made from (§4.1).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HullShape {
+    /// The hull's vertices.
+    pub vertices: Vec<DVec3>,
+    /// Its outward triangles.
+    pub triangles: Vec<[u32; 3]>,
+    /// Its centre of mass.
+    pub centroid: DVec3,
+}
+
 /// Measures `c` (see the module documentation for the concavity).
 pub fn measure(c: &Component) -> Result<Measure> {
+    measure_with_hull(c).map(|(m, _)| m)
+}
+
+/// [`measure`], and the hull it measured against.
+pub fn measure_with_hull(c: &Component) -> Result<(Measure, HullShape)> {
     let hull = convex_hull(&c.positions)?;
     let plain = hull.surface_distances(&c.positions);
     let radius = hull
@@ -80,14 +96,20 @@ pub fn measure(c: &Component) -> Result<Measure> {
     if !concavity.is_finite() {
         return Err(Error::BadGeometry("a component without vertices".into()));
     }
-    Ok(Measure {
+    let measure = Measure {
         volume: c.volume(),
         hull_volume: hull.volume(),
         concavity,
         knot: c.positions[knot],
         knot_vertex: knot,
         knot_normal,
-    })
+    };
+    let shape = HullShape {
+        vertices: hull.vertices().to_vec(),
+        triangles: hull.triangles().to_vec(),
+        centroid: hull.centroid(),
+    };
+    Ok((measure, shape))
 }
 
 /// The deepest straight-line concavity of the vertices on the hull (plain distance at most
@@ -163,16 +185,6 @@ pub fn probe_concavity(
         None => hull.surface_distance(points[probe]),
     };
     Ok((hull.volume(), at))
-}
-
-/// The convex hull of `points` as vertices and outward triangles, and its centre of mass.
-pub fn hull_mesh(points: &[DVec3]) -> Result<(Vec<DVec3>, Vec<[u32; 3]>, DVec3)> {
-    let hull = convex_hull(points)?;
-    Ok((
-        hull.vertices().to_vec(),
-        hull.triangles().to_vec(),
-        hull.centroid(),
-    ))
 }
 
 #[cfg(test)]

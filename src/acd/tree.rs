@@ -4,7 +4,7 @@
 
 use super::component::{Component, NO_ORIGIN};
 use super::cut::cut;
-use super::measure::{measure, Measure};
+use super::measure::{measure_with_hull, HullShape, Measure};
 use super::plane_search::{Candidate, Goal, Planes, Search, MIN_BULK, TRIED};
 use super::section::Plane;
 use crate::error::{Error, Result};
@@ -25,6 +25,8 @@ pub struct Part {
     pub component: Component,
     /// Volume, hull volume, concavity and knot.
     pub measure: Measure,
+    /// Its convex hull.
+    pub hull: HullShape,
     /// Genus of the closed surface.
     pub genus: u32,
     /// The cut that split it, once split.
@@ -41,7 +43,7 @@ const PLANNED: u32 = u32::MAX - 1;
 pub struct PlannedSplit {
     part: usize,
     plane: Plane,
-    pieces: Vec<(Component, Measure)>,
+    pieces: Vec<(Component, (Measure, HullShape))>,
 }
 
 /// A cut made in a part: its plane and the opening it created.
@@ -91,15 +93,15 @@ impl Decomposition {
     }
 
     fn push(&mut self, component: Component, parent: Option<usize>) -> Result<usize> {
-        let measure = measure(&component)?;
-        self.push_measured(component, measure, parent)
+        let (measure, hull) = measure_with_hull(&component)?;
+        self.push_measured(component, (measure, hull), parent)
     }
 
-    /// Adds `component` (of measure `measure`) as a child of `parent`.
+    /// Adds `component` (of measure and hull `measured`) as a child of `parent`.
     fn push_measured(
         &mut self,
         component: Component,
-        measure: Measure,
+        (measure, hull): (Measure, HullShape),
         parent: Option<usize>,
     ) -> Result<usize> {
         let genus = component.genus();
@@ -110,6 +112,7 @@ impl Decomposition {
             depth,
             component,
             measure,
+            hull,
             genus,
             cut: None,
         });
@@ -147,7 +150,10 @@ impl Decomposition {
         let Some((plane, pieces)) = self.find_cut(i, PLANNED)? else {
             return Ok(None);
         };
-        let measures = pieces.par_iter().map(measure).collect::<Result<Vec<_>>>()?;
+        let measures = pieces
+            .par_iter()
+            .map(measure_with_hull)
+            .collect::<Result<Vec<_>>>()?;
         Ok(Some(PlannedSplit {
             part: i,
             plane,
