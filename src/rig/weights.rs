@@ -3,14 +3,17 @@
 //! measured along the surface (so a leg never pulls the other leg, nor a finger the thigh).
 
 use super::tree::JointTree;
+use crate::acd::opening::Opening;
 use crate::acd::Decomposition;
 use crate::error::{Error, Result};
 use crate::mesh::nearest::NearestSurface;
+use crate::mesh::topology::VertexTriangles;
 use crate::mesh::Mesh;
 use crate::skeleton::{NodeKind, Skeleton};
 use crate::solid::Solid;
 use glam::DVec3;
 use rayon::prelude::*;
+use rustc_hash::FxHashMap;
 use std::collections::{BinaryHeap, HashMap};
 
 /// Options of the weights.
@@ -52,9 +55,10 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
         .iter()
         .map(|o| opts.band * (o.area / std::f64::consts::PI).sqrt())
         .collect();
-    let distances: Vec<HashMap<u32, f64>> = (0..b.skeleton.openings.len())
+    let graph = SurfaceGraph::new(&b.solid.mesh, &labels);
+    let distances: Vec<FxHashMap<u32, f64>> = (0..b.skeleton.openings.len())
         .into_par_iter()
-        .map(|k| opening_distances(b, &labels, k, bands[k]))
+        .map(|k| opening_distances(&graph, &b.skeleton.openings[k], &labels, bands[k]))
         .collect();
     let at_opening: Vec<[Influences; 2]> = b
         .skeleton
@@ -122,14 +126,56 @@ fn solid_labels(b: &Binding) -> Result<Vec<usize>> {
     }
 }
 
+/// The solid's surface as the distance floods walk it: the triangles around each vertex, and the
+/// edges (in their triangles' order) whose ends lie in different parts.
+struct SurfaceGraph<'a> {
+    positions: &'a [DVec3],
+    triangles: &'a [[u32; 3]],
+    around: VertexTriangles,
+    /// Edges (start, end) from part to part, as the triangles list them.
+    across: Vec<[u32; 2]>,
+}
+
+impl<'a> SurfaceGraph<'a> {
+    fn new(mesh: &'a Mesh, labels: &[usize]) -> SurfaceGraph<'a> {
+        let across = mesh
+            .triangles()
+            .iter()
+            .flat_map(|t| (0..3).map(move |i| [t[i], t[(i + 1) % 3]]))
+            .filter(|&[u, v]| labels[u as usize] != labels[v as usize])
+            .collect();
+        SurfaceGraph {
+            positions: mesh.positions(),
+            triangles: mesh.triangles(),
+            around: mesh.vertex_triangles(),
+            across,
+        }
+    }
+
+    /// The edges at `x`, each as (other end, the end it starts from in its triangle's order).
+    fn edges_at(&self, x: u32) -> impl Iterator<Item = (u32, u32)> + '_ {
+        self.around.of(x).iter().flat_map(move |&t| {
+            let t = self.triangles[t as usize];
+            let i = t.iter().position(|&c| c == x).unwrap_or(0);
+            let (next, prev) = (t[(i + 1) % 3], t[(i + 2) % 3]);
+            [(next, x), (prev, prev)]
+        })
+    }
+}
+
 /// Geodesic distance (along the solid's edges) from the cut of opening `k`, within the two parts
 /// it joins and up to `band`: the sources are the ends of the edges that cross from one part to the
-/// other near the opening, starting at their distance from the opening's plane.
-fn opening_distances(b: &Binding, labels: &[usize], k: usize, band: f64) -> HashMap<u32, f64> {
-    let o = &b.skeleton.openings[k];
+/// other near the opening, starting at their distance from the opening's plane. An edge is walked
+/// when both its ends are in the two parts and the end it starts from (in its triangle's order) is
+/// within `reach + band` of the centroid, `reach` being the opening's extent and `band` more.
+fn opening_distances(
+    g: &SurfaceGraph,
+    o: &Opening,
+    labels: &[usize],
+    band: f64,
+) -> FxHashMap<u32, f64> {
     let [pa, pb] = o.components;
-    let mesh = &b.solid.mesh;
-    let p = mesh.positions();
+    let p = g.positions;
     let reach = o
         .loops
         .iter()
@@ -138,37 +184,30 @@ fn opening_distances(b: &Binding, labels: &[usize], k: usize, band: f64) -> Hash
         .fold(0.0, f64::max)
         * 1.25
         + band;
-    let mut adjacency: HashMap<u32, Vec<(u32, f64)>> = HashMap::new();
-    let mut dist: HashMap<u32, f64> = HashMap::new();
-    let mut heap = BinaryHeap::new();
     let inside = |v: u32| labels[v as usize] == pa || labels[v as usize] == pb;
-    for t in mesh.triangles() {
-        for i in 0..3 {
-            let (u, v) = (t[i], t[(i + 1) % 3]);
-            if !inside(u) || !inside(v) || p[u as usize].distance(o.centroid) > reach + band {
-                continue;
-            }
-            let w = p[u as usize].distance(p[v as usize]);
-            adjacency.entry(u).or_default().push((v, w));
-            adjacency.entry(v).or_default().push((u, w));
-            let across = labels[u as usize] != labels[v as usize];
-            if across && p[u as usize].distance(o.centroid) <= reach {
-                for x in [u, v] {
-                    let d0 = o.normal.dot(p[x as usize] - o.centroid).abs();
-                    if d0 < *dist.get(&x).unwrap_or(&f64::INFINITY) {
-                        dist.insert(x, d0);
-                        heap.push(Entry(d0, x));
-                    }
-                }
+    let mut dist: FxHashMap<u32, f64> = FxHashMap::default();
+    let mut heap = BinaryHeap::new();
+    for &[u, v] in &g.across {
+        let from_centroid = p[u as usize].distance(o.centroid);
+        if !inside(u) || !inside(v) || from_centroid > reach.min(reach + band) {
+            continue;
+        }
+        for x in [u, v] {
+            let d0 = o.normal.dot(p[x as usize] - o.centroid).abs();
+            if d0 < *dist.get(&x).unwrap_or(&f64::INFINITY) {
+                dist.insert(x, d0);
+                heap.push(Entry(d0, x));
             }
         }
     }
+    let walked =
+        |u: u32, start: u32| inside(u) && p[start as usize].distance(o.centroid) <= reach + band;
     while let Some(Entry(d, v)) = heap.pop() {
         if d > dist[&v] || d > band {
             continue;
         }
-        for &(u, w) in adjacency.get(&v).into_iter().flatten() {
-            let nd = d + w;
+        for (u, _) in g.edges_at(v).filter(|&(u, start)| walked(u, start)) {
+            let nd = d + p[v as usize].distance(p[u as usize]);
             if nd < *dist.get(&u).unwrap_or(&f64::INFINITY) && nd <= band {
                 dist.insert(u, nd);
                 heap.push(Entry(nd, u));
