@@ -55,18 +55,24 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
         .iter()
         .map(|o| opts.band * (o.area / std::f64::consts::PI).sqrt())
         .collect();
-    let graph = SurfaceGraph::new(&b.solid.mesh, &labels);
-    let distances: Vec<FxHashMap<u32, f64>> = (0..b.skeleton.openings.len())
-        .into_par_iter()
-        .map(|k| opening_distances(&graph, &b.skeleton.openings[k], &labels, bands[k]))
-        .collect();
+    // The nearest-surface hierarchy builds on one thread while the floods run on the others.
+    let (locate, distances) = rayon::join(
+        || Locator::new(b.solid, mesh),
+        || {
+            let graph = SurfaceGraph::new(&b.solid.mesh, &labels);
+            (0..b.skeleton.openings.len())
+                .into_par_iter()
+                .map(|k| opening_distances(&graph, &b.skeleton.openings[k], &labels, bands[k]))
+                .collect::<Vec<FxHashMap<u32, f64>>>()
+        },
+    );
+    let locate = locate?;
     let at_opening: Vec<[Influences; 2]> = b
         .skeleton
         .openings
         .iter()
         .map(|o| o.components.map(|p| bones.influences(p, o.centroid)))
         .collect();
-    let locate = Locator::new(b.solid, mesh)?;
     let out = (0..mesh.positions().len())
         .into_par_iter()
         .map(|v| {
