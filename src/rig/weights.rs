@@ -14,7 +14,7 @@ use crate::solid::Solid;
 use glam::DVec3;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 
 /// Options of the weights.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -242,7 +242,8 @@ impl PartialOrd for Entry {
 
 /// The bones of each part: (joint that starts the bone, segment).
 struct PartBones {
-    bones: HashMap<usize, Vec<(u16, DVec3, DVec3)>>,
+    /// Indexed by the decomposition's part.
+    bones: Vec<Vec<(u16, DVec3, DVec3)>>,
     /// A length that keeps 1/d finite on a bone.
     soft: f64,
 }
@@ -250,20 +251,18 @@ struct PartBones {
 impl PartBones {
     fn new(b: &Binding) -> PartBones {
         let t = b.tree;
-        let mut bones: HashMap<usize, Vec<(u16, DVec3, DVec3)>> = HashMap::new();
+        let mut bones: Vec<Vec<(u16, DVec3, DVec3)>> =
+            vec![Vec::new(); b.decomposition.parts.len()];
         for c in 0..t.positions.len() {
             if let (Some(j), part) = (t.parents[c], t.edge_part[c]) {
                 if part != usize::MAX {
-                    bones
-                        .entry(part)
-                        .or_default()
-                        .push((j as u16, t.positions[j], t.positions[c]));
+                    bones[part].push((j as u16, t.positions[j], t.positions[c]));
                 }
             }
         }
         // A part left without bones (all merged away) follows the joints at its openings.
         for &p in &b.skeleton.parts {
-            if bones.get(&p).is_none_or(|v| v.is_empty()) {
+            if bones[p].is_empty() {
                 let joints: Vec<(u16, DVec3, DVec3)> = (0..b.skeleton.joints.len())
                     .filter(|&n| match b.skeleton.kinds[n] {
                         NodeKind::Opening(o) => b.skeleton.openings[o].components.contains(&p),
@@ -274,7 +273,7 @@ impl PartBones {
                         (j as u16, t.positions[j], t.positions[j])
                     })
                     .collect();
-                bones.insert(p, joints);
+                bones[p] = joints;
             }
         }
         PartBones {
@@ -286,7 +285,7 @@ impl PartBones {
     /// Part `p`'s influences at `x`: each bone weighted by 1/(d² + soft²)², d the distance to the
     /// bone, normalised (a smooth nearest-bone rule).
     fn influences(&self, p: usize, x: DVec3) -> Influences {
-        let Some(list) = self.bones.get(&p).filter(|l| !l.is_empty()) else {
+        let Some(list) = self.bones.get(p).filter(|l| !l.is_empty()) else {
             return vec![(0, 1.0)];
         };
         let mut w: Influences = list
