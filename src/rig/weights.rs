@@ -55,17 +55,20 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
         .iter()
         .map(|o| opts.band * (o.area / std::f64::consts::PI).sqrt())
         .collect();
-    // The nearest-surface hierarchy builds on one thread while the floods run on the others.
-    let (locate, distances) = rayon::join(
-        || Locator::new(b.solid, mesh),
-        || {
-            let graph = SurfaceGraph::new(&b.solid.mesh, &labels);
-            (0..b.skeleton.openings.len())
-                .into_par_iter()
-                .map(|k| opening_distances(&graph, &b.skeleton.openings[k], &labels, bands[k]))
-                .collect::<Vec<FxHashMap<u32, f64>>>()
-        },
-    );
+    let floods = || {
+        let graph = SurfaceGraph::new(&b.solid.mesh, &labels);
+        (0..b.skeleton.openings.len())
+            .into_par_iter()
+            .map(|k| opening_distances(&graph, &b.skeleton.openings[k], &labels, bands[k]))
+            .collect::<Vec<FxHashMap<u32, f64>>>()
+    };
+    // A proxy's nearest-surface hierarchy builds on one thread while the floods run on the others;
+    // a solid that shares the mesh's vertices builds none, and the join's wake-up would only cost.
+    let (locate, distances) = if b.solid.shares_vertices {
+        (Locator::new(b.solid, mesh), floods())
+    } else {
+        rayon::join(|| Locator::new(b.solid, mesh), floods)
+    };
     let locate = locate?;
     let at_opening: Vec<[Influences; 2]> = b
         .skeleton
