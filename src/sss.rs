@@ -196,6 +196,7 @@ fn level_skeleton(
                 hull: (&part.hull.vertices, &part.hull.triangles),
                 openings,
                 component: &part.component,
+                edges: &part.edges,
             };
             local_skeleton(&shape, &params)
         }

@@ -78,7 +78,12 @@ impl Component {
 
     /// Genus from the Euler characteristic V − E + F = 2 − 2g of the closed surface.
     pub fn genus(&self) -> u32 {
-        let e = topology::edges(&self.triangles).edges.len() as i64;
+        self.genus_with(&topology::edges(&self.triangles))
+    }
+
+    /// [`Component::genus`], given the component's edges.
+    pub fn genus_with(&self, edges: &topology::Edges) -> u32 {
+        let e = edges.edges.len() as i64;
         let euler = self.positions.len() as i64 - e + self.triangles.len() as i64;
         ((2 - euler).max(0) / 2) as u32
     }

@@ -27,6 +27,9 @@ pub struct Part {
     pub measure: Measure,
     /// Its convex hull.
     pub hull: HullShape,
+    /// Its edges while it is a leaf (cutting it and extracting its local skeleton need them);
+    /// dropped once it is cut.
+    pub edges: topology::Edges,
     /// Genus of the closed surface.
     pub genus: u32,
     /// The cut that split it, once split.
@@ -43,7 +46,7 @@ const PLANNED: u32 = u32::MAX - 1;
 pub struct PlannedSplit {
     part: usize,
     plane: Plane,
-    pieces: Vec<(Component, (Measure, HullShape))>,
+    pieces: Vec<(Component, (Measure, HullShape), topology::Edges)>,
 }
 
 /// A cut made in a part: its plane and the opening it created.
@@ -93,18 +96,20 @@ impl Decomposition {
     }
 
     fn push(&mut self, component: Component, parent: Option<usize>) -> Result<usize> {
-        let (measure, hull) = measure_with_hull(&component)?;
-        self.push_measured(component, (measure, hull), parent)
+        let measured = measure_with_hull(&component)?;
+        let edges = topology::edges(&component.triangles);
+        self.push_measured(component, measured, edges, parent)
     }
 
-    /// Adds `component` (of measure and hull `measured`) as a child of `parent`.
+    /// Adds `component` (of measure and hull `measured`, edges `edges`) as a child of `parent`.
     fn push_measured(
         &mut self,
         component: Component,
         (measure, hull): (Measure, HullShape),
+        edges: topology::Edges,
         parent: Option<usize>,
     ) -> Result<usize> {
-        let genus = component.genus();
+        let genus = component.genus_with(&edges);
         let depth = parent.map_or(0, |p| self.parts[p].depth + 1);
         self.parts.push(Part {
             parent,
@@ -113,6 +118,7 @@ impl Decomposition {
             component,
             measure,
             hull,
+            edges,
             genus,
             cut: None,
         });
@@ -152,12 +158,16 @@ impl Decomposition {
         };
         let measures = pieces
             .par_iter()
-            .map(measure_with_hull)
+            .map(|p| Ok((measure_with_hull(p)?, topology::edges(&p.triangles))))
             .collect::<Result<Vec<_>>>()?;
         Ok(Some(PlannedSplit {
             part: i,
             plane,
-            pieces: pieces.into_iter().zip(measures).collect(),
+            pieces: pieces
+                .into_iter()
+                .zip(measures)
+                .map(|(p, (m, e))| (p, m, e))
+                .collect(),
         }))
     }
 
@@ -175,14 +185,15 @@ impl Decomposition {
         let opening = self.opening_planes.len() as u32;
         self.opening_planes.push(plane);
         self.parts[i].cut = Some(Cut { plane, opening });
+        self.parts[i].edges = topology::Edges::default();
         let mut ids = Vec::with_capacity(pieces.len());
-        for (mut piece, m) in pieces {
+        for (mut piece, m, edges) in pieces {
             piece
                 .tags
                 .iter_mut()
                 .filter(|t| **t == PLANNED)
                 .for_each(|t| *t = opening);
-            ids.push(self.push_measured(piece, m, Some(i))?);
+            ids.push(self.push_measured(piece, m, edges, Some(i))?);
         }
         self.parts[i].children = ids.clone();
         Ok(ids)
@@ -193,7 +204,7 @@ impl Decomposition {
     /// the knot is resolved, by the best cut there is; failing that, the next deepest pockets.
     fn find_cut(&self, i: usize, opening: u32) -> Result<Option<(Plane, Vec<Component>)>> {
         let c = &self.parts[i].component;
-        let edges = topology::edges(&c.triangles);
+        let edges = &self.parts[i].edges;
         let eps = 1e-9 * self.diagonal;
         let m = self.parts[i].measure;
         let mut goals = Vec::with_capacity(2);

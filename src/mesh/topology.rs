@@ -24,7 +24,7 @@ pub struct Edge {
 
 /// The edges of a mesh and, for every triangle corner, the edge that starts at that corner (corner
 /// `k` of triangle `t` starts the side `t[k] → t[(k+1)%3]`).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct Edges {
     /// Every undirected edge once, sorted by `(a, b)`.
     pub edges: Vec<Edge>,

@@ -7,7 +7,7 @@ use crate::acd::section::{inside, signed_area, Plane, Region, Section};
 use crate::acd::Component;
 use crate::mesh::geometry::{outward_planes, segment_triangle};
 use crate::mesh::proxy::band::closest_point;
-use crate::mesh::topology::edges;
+use crate::mesh::topology::Edges;
 use crate::mesh::winding::winding_number_of;
 use crate::mesh::Aabb;
 use glam::{DVec2, DVec3};
@@ -36,6 +36,8 @@ pub struct ComponentShape<'a> {
     /// The component itself: closed and outward (axis joints are centred in its cross-sections,
     /// and joints that fall outside it are moved in).
     pub component: &'a Component,
+    /// The component's edges (its cross-sections are found along them).
+    pub edges: &'a Edges,
 }
 
 /// Parameters of the extraction.
@@ -185,7 +187,7 @@ fn axis_only(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
         Some(axis) => nodes.extend(centred(
             &axis,
             &(0..axis.points.len()).collect::<Vec<_>>(),
-            shape.component,
+            shape,
         )),
         None => nodes.extend([shape.centroid, shape.centroid]),
     }
@@ -237,7 +239,7 @@ fn by_axis(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
     let node_of = |axis_index: usize, chain: &[usize]| {
         n + chain.iter().position(|&c| c == axis_index).unwrap_or(0)
     };
-    nodes.extend(centred(&axis, &chain, shape.component));
+    nodes.extend(centred(&axis, &chain, shape));
     let mut bones: Vec<[usize; 2]> = (0..n).map(|o| [o, node_of(assigned[o], &chain)]).collect();
     bones.extend((1..chain.len()).map(|i| [n + i - 1, n + i]));
     LocalSkeleton { nodes, bones }
@@ -249,13 +251,13 @@ fn by_axis(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
 /// around the point (one link wide), else left on the axis. On a straight part that barely moves
 /// them; on a bent one (an arc, whose principal axis is a chord through empty space) it brings them
 /// back into the part. Cross-sections do not depend on how finely the surface is tessellated.
-fn centred(axis: &Axis, chain: &[usize], component: &Component) -> Vec<DVec3> {
+fn centred(axis: &Axis, chain: &[usize], shape: &ComponentShape) -> Vec<DVec3> {
+    let (component, edges) = (shape.component, shape.edges);
     let link = if axis.ts.len() > 1 {
         axis.ts[1] - axis.ts[0]
     } else {
         axis.half_length
     };
-    let edges = edges(&component.triangles);
     let eps =
         1e-9 * Aabb::around(component.positions.iter().copied()).map_or(0.0, |b| b.diagonal());
     chain
@@ -263,7 +265,7 @@ fn centred(axis: &Axis, chain: &[usize], component: &Component) -> Vec<DVec3> {
         .map(|&i| {
             let p = axis.points[i];
             let plane = Plane::through(p, axis.line.direction);
-            Section::new(component, &edges, plane, eps)
+            Section::new(component, edges, plane, eps)
                 .ok()
                 .and_then(|s| section_centroid(&s, p))
                 .or_else(|| slab_centroid(axis, axis.ts[i], link, &component.positions))
