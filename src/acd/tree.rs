@@ -216,7 +216,7 @@ impl Decomposition {
         goals.push((Goal::Resolve, m.knot_vertex, m.knot_normal));
         let search = |goal, knot, knot_normal, concavity| Search {
             component: c,
-            edges: &edges,
+            edges,
             knot,
             knot_normal,
             concavity,
