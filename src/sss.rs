@@ -106,7 +106,7 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
     let mut skeletons = Vec::new();
     let mut errors = vec![f64::NAN; d.parts.len()];
     loop {
-        let (skeleton, locals) = level_skeleton(&d, &frontier, opts, &mut made)?;
+        let skeleton = level_skeleton(&d, &frontier, opts, &mut made);
         levels.push(frontier.clone());
         skeletons.push(skeleton);
         done.resize(d.parts.len(), false);
@@ -117,7 +117,7 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
         let mut cut_it = vec![false; frontier.len()];
         for (k, &p) in frontier.iter().enumerate() {
             let part = &d.parts[p];
-            let err = quality::error(opts.measure, &part.component, &part.measure, &locals[&p]);
+            let err = quality::error(opts.measure, &part.component, &part.measure, &made[&p].1);
             errors[p] = err;
             if done[p] {
                 continue;
@@ -174,13 +174,13 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
 /// skeletons are made once).
 type LocalCache = HashMap<usize, (Vec<DVec3>, LocalSkeleton)>;
 
-/// The skeleton of a partition, and the local skeleton of each of its parts.
+/// The skeleton of a partition; the local skeleton of each of its parts is left in `made`.
 fn level_skeleton(
     d: &Decomposition,
     parts: &[usize],
     opts: &SssOptions,
     made: &mut LocalCache,
-) -> Result<(Skeleton, HashMap<usize, LocalSkeleton>)> {
+) -> Skeleton {
     let params = LocalParams {
         method: opts.method,
         min_link: opts.min_link * d.diagonal,
@@ -201,20 +201,9 @@ fn level_skeleton(
             local_skeleton(&shape, &params)
         }
     });
-    // Keep each part's local skeleton with the opening centroids it was made for.
-    let mut locals = HashMap::new();
-    for (&p, local) in parts.iter().zip(made_now) {
-        let openings: Vec<DVec3> = skeleton
-            .openings
-            .iter()
-            .filter(|o| o.components.contains(&p))
-            .map(|o| o.centroid)
-            .collect();
-        made.insert(p, (openings, local.clone()));
-        locals.insert(p, local);
-    }
+    made.extend(parts.iter().copied().zip(made_now));
     let surface = |p: usize| d.parts[p].component.positions.clone();
     skeleton.prune_spurs(surface);
     skeleton.merge_junctions(surface);
-    Ok((skeleton, locals))
+    skeleton
 }

@@ -41,12 +41,32 @@ pub struct Part {
 const PLANNED: u32 = u32::MAX - 1;
 
 /// A cut of a part found by [`Decomposition::plan_split`]: its plane, and its pieces with their
-/// measures (caps tagged [`PLANNED`] until the cut is made).
+/// facts (caps tagged [`PLANNED`] until the cut is made).
 #[derive(Clone, Debug)]
 pub struct PlannedSplit {
     part: usize,
     plane: Plane,
-    pieces: Vec<(Component, (Measure, HullShape), topology::Edges)>,
+    pieces: Vec<(Component, Facts)>,
+}
+
+/// What a part keeps of its component, found once when it is made.
+#[derive(Clone, Debug)]
+struct Facts {
+    measure: Measure,
+    hull: HullShape,
+    edges: topology::Edges,
+}
+
+impl Facts {
+    fn of(c: &Component) -> Result<Facts> {
+        let (measure, hull) = measure_with_hull(c)?;
+        let edges = topology::edges(&c.triangles);
+        Ok(Facts {
+            measure,
+            hull,
+            edges,
+        })
+    }
 }
 
 /// A cut made in a part: its plane and the opening it created.
@@ -96,17 +116,19 @@ impl Decomposition {
     }
 
     fn push(&mut self, component: Component, parent: Option<usize>) -> Result<usize> {
-        let measured = measure_with_hull(&component)?;
-        let edges = topology::edges(&component.triangles);
-        self.push_measured(component, measured, edges, parent)
+        let facts = Facts::of(&component)?;
+        self.push_measured(component, facts, parent)
     }
 
-    /// Adds `component` (of measure and hull `measured`, edges `edges`) as a child of `parent`.
+    /// Adds `component` (of facts `facts`) as a child of `parent`.
     fn push_measured(
         &mut self,
         component: Component,
-        (measure, hull): (Measure, HullShape),
-        edges: topology::Edges,
+        Facts {
+            measure,
+            hull,
+            edges,
+        }: Facts,
         parent: Option<usize>,
     ) -> Result<usize> {
         let genus = component.genus_with(&edges);
@@ -156,18 +178,14 @@ impl Decomposition {
         let Some((plane, pieces)) = self.find_cut(i, PLANNED)? else {
             return Ok(None);
         };
-        let measures = pieces
+        let facts = pieces
             .par_iter()
-            .map(|p| Ok((measure_with_hull(p)?, topology::edges(&p.triangles))))
+            .map(Facts::of)
             .collect::<Result<Vec<_>>>()?;
         Ok(Some(PlannedSplit {
             part: i,
             plane,
-            pieces: pieces
-                .into_iter()
-                .zip(measures)
-                .map(|(p, (m, e))| (p, m, e))
-                .collect(),
+            pieces: pieces.into_iter().zip(facts).collect(),
         }))
     }
 
@@ -187,13 +205,13 @@ impl Decomposition {
         self.parts[i].cut = Some(Cut { plane, opening });
         self.parts[i].edges = topology::Edges::default();
         let mut ids = Vec::with_capacity(pieces.len());
-        for (mut piece, m, edges) in pieces {
+        for (mut piece, facts) in pieces {
             piece
                 .tags
                 .iter_mut()
                 .filter(|t| **t == PLANNED)
                 .for_each(|t| *t = opening);
-            ids.push(self.push_measured(piece, m, edges, Some(i))?);
+            ids.push(self.push_measured(piece, facts, Some(i))?);
         }
         self.parts[i].children = ids.clone();
         Ok(ids)

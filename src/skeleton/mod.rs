@@ -45,12 +45,13 @@ pub struct Skeleton {
 impl Skeleton {
     /// Joins the local skeletons of `parts` (a partition of the solid) at their openings' centroids.
     /// `local` extracts the local skeleton of a part given its opening centroids; the parts' are
-    /// extracted in parallel, and returned too, in the order of `parts`.
+    /// extracted in parallel, and returned too, in the order of `parts`, each with the opening
+    /// centroids it was made for.
     pub fn assemble(
         d: &Decomposition,
         parts: &[usize],
         local: impl Fn(usize, &[DVec3]) -> local::LocalSkeleton + Sync,
-    ) -> (Skeleton, Vec<local::LocalSkeleton>) {
+    ) -> (Skeleton, Vec<(Vec<DVec3>, local::LocalSkeleton)>) {
         let openings = d.openings(parts);
         let mut s = Skeleton {
             joints: openings.iter().map(|o| o.centroid).collect(),
@@ -66,16 +67,17 @@ impl Skeleton {
                     .collect()
             })
             .collect();
-        let locals: Vec<local::LocalSkeleton> = parts
+        let locals: Vec<(Vec<DVec3>, local::LocalSkeleton)> = parts
             .par_iter()
             .zip(&incident)
             .map(|(&part, incident)| {
                 let centroids: Vec<DVec3> =
                     incident.iter().map(|&o| openings[o].centroid).collect();
-                local(part, &centroids)
+                let ls = local(part, &centroids);
+                (centroids, ls)
             })
             .collect();
-        for ((&part, incident), ls) in parts.iter().zip(&incident).zip(&locals) {
+        for ((&part, incident), (_, ls)) in parts.iter().zip(&incident).zip(&locals) {
             let global: Vec<usize> = (0..ls.nodes.len())
                 .map(|k| {
                     if k < incident.len() {
