@@ -61,34 +61,34 @@ fn least_squares_line(points: &[DVec3], weights: &[f64]) -> Option<Line> {
 /// eigen-solver returns.
 pub fn principal_axis(points: &[DVec3], weights: &[f64]) -> Option<Line> {
     let mut line = least_squares_line(points, weights)?;
-    let scale = points
+    let distances = |l: &Line, out: &mut Vec<f64>| {
+        out.clear();
+        out.extend(points.iter().map(|&p| l.distance(p)));
+    };
+    let cost = |d: &[f64]| d.iter().zip(weights).map(|(&d, &w)| w * d).sum::<f64>();
+    let (mut at, mut next_at) = (Vec::with_capacity(points.len()), Vec::new());
+    distances(&line, &mut at);
+    let scale = at
         .iter()
-        .map(|&p| line.distance(p))
+        .copied()
         .fold(0.0, f64::max)
         .max(f64::MIN_POSITIVE);
     let floor = 1e-6 * scale;
-    let cost = |l: &Line| {
-        points
-            .iter()
-            .zip(weights)
-            .map(|(&p, &w)| w * l.distance(p))
-            .sum::<f64>()
-    };
-    let mut best = cost(&line);
+    let mut best = cost(&at);
+    let mut w = Vec::with_capacity(points.len());
     for _ in 0..30 {
-        let w: Vec<f64> = points
-            .iter()
-            .zip(weights)
-            .map(|(&p, &w)| w / line.distance(p).max(floor))
-            .collect();
+        w.clear();
+        w.extend(at.iter().zip(weights).map(|(&d, &w)| w / d.max(floor)));
         let Some(next) = least_squares_line(points, &w) else {
             break;
         };
-        let c = cost(&next);
+        distances(&next, &mut next_at);
+        let c = cost(&next_at);
         if c >= best * (1.0 - 1e-9) {
             break;
         }
         (line, best) = (next, c);
+        std::mem::swap(&mut at, &mut next_at);
     }
     Some(canonical(line, points, weights))
 }
