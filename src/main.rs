@@ -363,11 +363,8 @@ fn decompose(
         sssrig::gltf_io::write_atomically(path, serde_json::to_string_pretty(&doc)?.as_bytes())?;
     }
     if !talk.quiet {
-        println!(
-            "{} components from {} cuts",
-            leaves.len(),
-            d.opening_planes.len()
-        );
+        let cuts = d.parts.iter().filter(|p| p.cut.is_some()).count();
+        println!("{} components from {cuts} cuts", leaves.len());
     }
     Ok(())
 }

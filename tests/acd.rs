@@ -209,3 +209,45 @@ fn cuts_planned_together_are_the_cuts_made_one_after_another() {
     }
     together.validate().expect("valid tree");
 }
+
+#[test]
+fn the_crotch_is_cut_below_both_legs_at_once() {
+    // The stick figure's deepest pocket is the crotch. A plane just below it crosses both legs;
+    // cutting one leg leaves the pocket beside the other, and a slanted cut through the knot
+    // leaves a wedge of the hip on the leg. Both legs are cut by one level plane, each leg's cap
+    // an opening of its own.
+    let mesh = shapes::stick_figure();
+    let s = solid(&mesh, &SolidOptions::default()).expect("solid");
+    let mut d = s.decomposition(mesh.bbox().diagonal()).expect("tree");
+    let children = d.split(0).expect("split").expect("a cut");
+    assert_eq!(children.len(), 3, "body and two legs");
+    let cut = d.parts[0].cut.clone().expect("cut");
+    assert_eq!(cut.openings.len(), 2);
+    assert!(cut.plane.normal.y.abs() > 0.99, "{:?}", cut.plane.normal);
+    // At the top of the legs: by the crotch, below it.
+    let knot = d.parts[0].measure.knot;
+    let height = (cut.plane.normal * cut.plane.offset).y - knot.y;
+    assert!(height <= 0.0 && height > -0.05 * d.diagonal, "{height}");
+    let volume = |i: usize| d.parts[i].measure.volume;
+    let total: f64 = children.iter().map(|&c| volume(c)).sum();
+    assert!((total - volume(0)).abs() < 1e-6 * volume(0));
+    let mut legs: Vec<usize> = children.clone();
+    legs.sort_by(|&a, &b| volume(a).total_cmp(&volume(b)));
+    let (a, b, body) = (legs[0], legs[1], legs[2]);
+    assert!(volume(a) > 0.9 * volume(b), "the legs are alike");
+    // Each leg has one cap (its own opening); the body has both.
+    let caps = |i: usize| {
+        let mut t: Vec<u32> = d.parts[i].component.tags.clone();
+        t.retain(|&t| cut.openings.contains(&t));
+        t.sort_unstable();
+        t.dedup();
+        t
+    };
+    assert_eq!(caps(a).len(), 1);
+    assert_eq!(caps(b).len(), 1);
+    assert_ne!(caps(a), caps(b));
+    assert_eq!(caps(body).len(), 2);
+    for &c in &children {
+        d.parts[c].component.validate().expect("closed piece");
+    }
+}

@@ -205,10 +205,19 @@ fn sample(name: &str) -> std::path::PathBuf {
 fn rigid_motion_and_scale_move_the_skeleton_with_the_mesh() {
     let base = shapes::stick_figure();
     let r0 = run(&base, &SssOptions::default());
-    let r = DQuat::from_euler(glam::EulerRot::XYZ, 0.7, 0.2, -1.3);
-    let (s, t) = (0.37, DVec3::new(-3.0, 12.0, 0.5));
-    let motion = |p: DVec3| r * p * s + t;
-    let moved = perturb::mapped(&base, motion).unwrap();
+    for (angles, s, t) in [
+        ([0.7, 0.2, -1.3], 0.37, DVec3::new(-3.0, 12.0, 0.5)),
+        ([1.1, -0.4, 0.3], 2.5, DVec3::new(40.0, -7.0, 3.0)),
+        ([-2.2, 0.5, 1.7], 1.0, DVec3::ZERO),
+    ] {
+        let r = DQuat::from_euler(glam::EulerRot::XYZ, angles[0], angles[1], angles[2]);
+        moves_with_the_mesh(&base, &r0, |p| r * p * s + t);
+    }
+}
+
+/// The skeleton of `base` moved by `motion` is the skeleton `r0` of `base`, moved.
+fn moves_with_the_mesh(base: &Mesh, r0: &SssResult, motion: impl Fn(DVec3) -> DVec3) {
+    let moved = perturb::mapped(base, &motion).unwrap();
     let r1 = run(&moved, &SssOptions::default());
     let (a, b) = (r0.skeleton(), r1.skeleton());
     assert_eq!(a.joints.len(), b.joints.len(), "joints");

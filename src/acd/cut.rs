@@ -1,7 +1,8 @@
-//! Applying a cut: split a closed component along the loops of one cross-section region, cap both
-//! sides with the region's polygon, and return the connected pieces.
+//! Applying a cut: split a closed component along the loops of the chosen cross-section regions
+//! (one, or the few that meet at a knot, such as both legs below the crotch), cap both sides of each
+//! with the region's polygon, and return the connected pieces.
 //!
-//! Only the chosen region's loops are cut, so a plane that also crosses an unrelated limb leaves
+//! Only the chosen regions' loops are cut, so a plane that also crosses an unrelated limb leaves
 //! that limb whole (the rule of ACD for polyhedra: resolve the knot, not everything the plane
 //! meets; Lien & Amato, CAGD 2008, and CoACD, Wei et al. 2022, §4 for the capping).
 
@@ -13,22 +14,32 @@ use glam::{DVec2, DVec3};
 
 const NONE: u32 = u32::MAX;
 
-/// Cuts `c` along region `region` of `section`, tagging the caps with `opening`. Returns the pieces
-/// (two when the cut separates, one when it only opens a handle), each closed and outward oriented.
+/// The largest share of a cap's area its triangles may cover twice (see [`Work::cap`]).
+const MAX_FOLD: f64 = 0.01;
+
+/// Cuts `c` along regions `caps` of `section`, each (region, opening) tagging that region's caps
+/// with its opening. Returns the pieces (for one region, two when the cut separates and one when it
+/// only opens a handle), each closed and outward oriented.
 pub fn cut(
     c: &Component,
     edges: &Edges,
     section: &Section,
-    region: usize,
-    opening: u32,
+    caps: &[(usize, u32)],
 ) -> Result<Vec<Component>> {
-    let r = section
-        .regions
-        .get(region)
-        .ok_or_else(|| Error::Internal("cut: no such region".into()))?;
-    let mut work = Work::new(c, edges, section, &r.loops);
+    let mut loops = Vec::new();
+    for &(region, _) in caps {
+        let r = section
+            .regions
+            .get(region)
+            .ok_or_else(|| Error::Internal("cut: no such region".into()))?;
+        loops.extend_from_slice(&r.loops);
+    }
+    let mut work = Work::new(c, edges, section, &loops);
     work.split_triangles();
-    work.cap(&r.loops, opening, r.area)?;
+    for &(region, opening) in caps {
+        let r = &section.regions[region];
+        work.cap(&r.loops, opening, r.area)?;
+    }
     let pieces = work.pieces();
     for p in &pieces {
         p.check_closed()?;
@@ -183,7 +194,11 @@ impl<'a> Work<'a> {
             .chunks_exact(3)
             .map(|t| signed_area(&[two_d(t[0]), two_d(t[1]), two_d(t[2])]).abs())
             .sum();
-        if tris.is_empty() || (covered - area).abs() > 1e-6 * area.max(f64::MIN_POSITIVE) + 1e-12 {
+        // Covering less than the region leaves a hole. Covering a little more is a fold: a ring that
+        // crosses itself by a hair, where a noisy surface folds over itself, has no cap without one.
+        let (short, over) = (area - covered, covered - area);
+        let hair = 1e-6 * area.max(f64::MIN_POSITIVE) + 1e-12;
+        if tris.is_empty() || short > hair || over > hair + MAX_FOLD * area {
             return Err(Error::InvalidInput(format!(
                 "capping covered {covered:e} of a region of area {area:e}"
             )));
@@ -336,7 +351,7 @@ mod tests {
             1e-9,
         )
         .unwrap();
-        let pieces = cut(&c, &e, &s, 0, 3).unwrap();
+        let pieces = cut(&c, &e, &s, &[(0, 3)]).unwrap();
         assert_eq!(pieces.len(), 2);
         let total: f64 = pieces.iter().map(Component::volume).sum();
         assert!((total - 6.0).abs() < 1e-9, "{total}");
@@ -374,7 +389,7 @@ mod tests {
         )
         .unwrap();
         let region = s.region_near(DVec3::new(0.0, 0.0, 1.0)).unwrap();
-        let pieces = cut(&c, &e, &s, region, 7).unwrap();
+        let pieces = cut(&c, &e, &s, &[(region, 7)]).unwrap();
         assert_eq!(pieces.len(), 2);
         let total: f64 = pieces.iter().map(Component::volume).sum();
         assert!((total - 4.0).abs() < 1e-9, "{total}");

@@ -7,6 +7,13 @@
 //! CoACD's plane search, Wei et al. 2022, §5), evaluated without building the pieces: the
 //! pieces are found by a search over the vertices that does not cross the chosen loops,
 //! and their concavity is measured on a fixed sample of their vertices. Only the winner is cut.
+//!
+//! A cut resolves the knot when the knot's concavity in its piece at least halves; for a plane
+//! through the knot, also its depth in the pieces across the cut, since its pocket lies on both
+//! sides (a slanted cut through the crotch puts the knot on the rim of one leg and leaves the
+//! pocket beside the other). A plane may cut, with the region nearest the knot, the next nearest
+//! when that bounds the same pocket: both legs just below the crotch, each leg's cap an opening of
+//! its own. Its area, for the narrowest-neck rule, is then its larger region's.
 
 use super::component::Component;
 use super::measure::probe_concavity;
@@ -16,7 +23,13 @@ use crate::mesh::pca::principal_axes;
 use crate::mesh::topology::{Edges, UnionFind};
 use glam::DVec3;
 use rayon::prelude::*;
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
+
+/// A plane's second-nearest region to the knot is also a candidate to cut with the nearest one
+/// when its boundary passes within this multiple of the knot's concavity of the knot: the two then
+/// bound one pocket (both legs just below the crotch), and cutting either alone leaves the pocket
+/// beside the other.
+const SIBLING_REACH: f64 = 2.0;
 
 /// Vertices sampled per component to score candidate cuts.
 const SAMPLE: usize = 800;
@@ -34,9 +47,10 @@ pub(super) const MIN_BULK: f64 = 0.25;
 pub struct Candidate {
     /// The cross-section by the candidate plane.
     pub section: Section,
-    /// The region of the section to cut (the one through the knot).
-    pub region: usize,
-    /// The region's area.
+    /// The regions of the section to cut: the one through the knot, and the one beside it when
+    /// the two meet at the knot (both legs below the crotch).
+    pub regions: Vec<usize>,
+    /// The largest region's area.
     pub area: f64,
     /// The largest 1 − convexity (paper Eq. 4) among the pieces the cut would leave, the hulls
     /// taken over a sample of their vertices (NaN when not computed).
@@ -74,12 +88,14 @@ pub struct Planes<'s, 'a> {
     scale: f64,
 }
 
-/// One candidate plane: its cross-section, the region through the knot, its area, and its
-/// assessment once made.
+/// One candidate cut: its plane's cross-section, the regions it cuts (the one through the knot
+/// first), the largest of their areas, and its assessment once made.
 struct Examined {
-    section: Section,
-    region: usize,
+    section: Arc<Section>,
+    regions: Vec<usize>,
     area: f64,
+    /// The plane was laid through the knot (and moved off the vertices by a hair).
+    through: bool,
     assessed: OnceLock<Assessed>,
 }
 
@@ -99,24 +115,39 @@ impl<'s, 'a> Planes<'s, 'a> {
         let mut planes = Vec::new();
         for n in directions(c, knot_vertex, extent) {
             let n = if n.dot(centre - knot) > 0.0 { -n } else { n };
-            planes.push(Plane::through(knot, n));
-            planes.push(Plane::through(knot, -n));
+            planes.push((Plane::through(knot, n), true));
+            planes.push((Plane::through(knot, -n), true));
             for o in [0.5, -0.5, 1.0, -1.0, 2.0, -2.0] {
-                planes.push(Plane::through(knot + n * (o * 0.02 * extent), n));
+                planes.push((Plane::through(knot + n * (o * 0.02 * extent), n), false));
             }
         }
+        let reach = SIBLING_REACH * search.concavity;
         let mut examined: Vec<Examined> = planes
             .par_iter()
-            .filter_map(|&plane| {
-                let section = Section::new(c, edges, plane, eps).ok()?;
-                let region = section.region_near(knot)?;
-                let area = section.regions[region].area;
-                Some(Examined {
-                    section,
-                    region,
-                    area,
-                    assessed: OnceLock::new(),
-                })
+            .flat_map_iter(|&(plane, through)| {
+                let Ok(section) = Section::new(c, edges, plane, eps) else {
+                    return Vec::new();
+                };
+                let near = section.regions_by_nearness(knot);
+                let mut sets: Vec<Vec<usize>> =
+                    near.first().map(|r| vec![r.0]).into_iter().collect();
+                if let Some(&(beside, d)) = near.get(1) {
+                    if search.goal == Goal::Resolve && d <= reach {
+                        sets.push(vec![near[0].0, beside]);
+                    }
+                }
+                let section = Arc::new(section);
+                sets.into_iter()
+                    .map(|regions| Examined {
+                        section: Arc::clone(&section),
+                        area: (regions.iter())
+                            .map(|&k| section.regions[k].area)
+                            .fold(0.0, f64::max),
+                        regions,
+                        through,
+                        assessed: OnceLock::new(),
+                    })
+                    .collect()
             })
             .collect();
         let scale = examined.iter().map(|e| e.area).fold(0.0, f64::max);
@@ -140,16 +171,23 @@ impl<'s, 'a> Planes<'s, 'a> {
     fn assessed(&self, i: usize) -> &Assessed {
         let e = &self.planes[i];
         e.assessed.get_or_init(|| {
-            let labels = match &self.links {
-                Some(links) => links.pieces(self.search.edges, &e.section, e.region),
-                None => virtual_pieces(
+            let labels = match (&self.links, &e.regions[..]) {
+                (Some(links), &[region]) => links.pieces(self.search.edges, &e.section, region),
+                _ => virtual_pieces(
                     self.search.component,
                     self.search.edges,
                     &e.section,
-                    e.region,
+                    &e.regions,
                 ),
             };
-            assess(self.search, &e.section, e.region, &labels, &self.sample)
+            assess(
+                self.search,
+                &e.section,
+                &e.regions,
+                &labels,
+                &self.sample,
+                e.through,
+            )
         })
     }
 
@@ -185,8 +223,8 @@ impl<'s, 'a> Planes<'s, 'a> {
     fn candidate(&self, i: usize) -> Candidate {
         let (e, k) = (&self.planes[i], self.assessed(i));
         Candidate {
-            section: e.section.clone(),
-            region: e.region,
+            section: (*e.section).clone(),
+            regions: e.regions.clone(),
             area: e.area,
             score: k.score.get().copied().unwrap_or(f64::NAN),
             knot_after: k.knot().0,
@@ -462,10 +500,43 @@ struct Assessed {
     /// The knot's concavity in its piece and 1 − convexity of that piece (when its hull has
     /// volume), once computed.
     knot: OnceLock<(f64, Option<f64>)>,
-    /// The volume and the sampled vertices with the rim (at least 4 points) of every other piece.
-    others: Vec<(f64, Vec<DVec3>)>,
+    /// Where the knot is, when the plane runs through it: the pocket around it lies on both sides
+    /// of the cut, so it must be resolved in the pieces across the cut too.
+    across: Option<DVec3>,
+    /// Every other piece.
+    others: Vec<Other>,
     /// The largest 1 − convexity among the pieces, once computed.
     score: OnceLock<f64>,
+}
+
+/// A piece of a candidate cut other than the knot's.
+struct Other {
+    /// Its volume.
+    volume: f64,
+    /// Its sampled vertices with the rim (at least 4 points).
+    points: Vec<DVec3>,
+    /// The volume of their hull and the depth in it of [`Assessed::across`] (0 without one),
+    /// once computed.
+    hull: OnceLock<(f64, f64)>,
+}
+
+impl Other {
+    /// The volume of the piece's hull, and how deep `knot` lies in it: its distance to the hull's
+    /// surface, 0 outside it or without a knot. (Not along the knot's face normal, as its own
+    /// piece measures it: across the cut the knot is on the rim, where that ray can run along the
+    /// piece's side.)
+    fn hull(&self, knot: Option<DVec3>) -> (f64, f64) {
+        *self.hull.get_or_init(|| {
+            let Ok(hull) = convex_hull_estimate(&self.points) else {
+                return (0.0, 0.0);
+            };
+            let depth = match knot {
+                Some(p) if hull.contains(p) => hull.surface_distance(p),
+                _ => 0.0,
+            };
+            (hull.volume(), depth)
+        })
+    }
 }
 
 impl Assessed {
@@ -473,9 +544,9 @@ impl Assessed {
     /// sampled vertices and the rim; 0 when no hull has volume.
     fn score(&self) -> f64 {
         *self.score.get_or_init(|| {
-            let terms = self.others.iter().filter_map(|(volume, pts)| {
-                let hull_volume = convex_hull_estimate(pts).map_or(0.0, |h| h.volume());
-                (hull_volume > 0.0).then(|| 1.0 - (volume / hull_volume).clamp(0.0, 1.0))
+            let terms = self.others.iter().filter_map(|o| {
+                let hull_volume = o.hull(self.across).0;
+                (hull_volume > 0.0).then(|| 1.0 - (o.volume / hull_volume).clamp(0.0, 1.0))
             });
             terms.fold(self.score_at_least(), f64::max)
         })
@@ -486,31 +557,41 @@ impl Assessed {
         self.knot().1.map_or(0.0, |t| t.max(0.0))
     }
 
-    /// The knot's concavity in its piece (0 when the piece has fewer than 4 sampled points) and
-    /// 1 − convexity of the piece when its hull (over the sampled vertices and the rim) has
-    /// volume.
+    /// The knot's concavity in its piece (0 when the piece has fewer than 4 sampled points),
+    /// or when the plane runs through the knot the greatest of that and its depths in the pieces
+    /// across the cut; and 1 − convexity of the knot's piece when its hull (over the sampled
+    /// vertices and the rim) has volume.
     fn knot(&self) -> (f64, Option<f64>) {
         *self.knot.get_or_init(|| {
+            let across = || match self.across {
+                None => 0.0,
+                Some(knot) => self
+                    .others
+                    .iter()
+                    .map(|o| o.hull(Some(knot)).1)
+                    .fold(0.0, f64::max),
+            };
             let Some((volume, pts, probe)) = &self.knot_piece else {
-                return (0.0, None);
+                return (across(), None);
             };
             let (hull_volume, along) =
                 probe_concavity(pts, *probe, self.knot_normal).unwrap_or_default();
             let term = (hull_volume > 0.0).then(|| 1.0 - (volume / hull_volume).clamp(0.0, 1.0));
-            (along, term)
+            (along.max(across()), term)
         })
     }
 }
 
-/// Examines one plane: the pieces cutting region `region` of its section would leave (vertex
-/// `v` falling in piece `labels[v]`), their bulk, and the pieces' sampled vertices, whose hulls
-/// [`Assessed::knot`] and [`Assessed::score`] build when asked.
+/// Examines one cut: the pieces cutting regions `regions` of its section would leave (vertex `v`
+/// falling in piece `labels[v]`), their bulk, and the pieces' sampled vertices with the rims they
+/// touch, whose hulls [`Assessed::knot`] and [`Assessed::score`] build when asked.
 fn assess(
     search: &Search,
     section: &Section,
-    region: usize,
+    regions: &[usize],
     labels: &[u32],
     sample: &[u32],
+    through: bool,
 ) -> Assessed {
     let Search {
         component: c,
@@ -519,7 +600,10 @@ fn assess(
         goal,
         ..
     } = *search;
-    let area = section.regions[region].area;
+    let area = regions
+        .iter()
+        .map(|&r| section.regions[r].area)
+        .fold(0.0, f64::max);
     let separates = match goal {
         Goal::Separate { a, b } => labels[a as usize] != labels[b as usize],
         _ => false,
@@ -537,26 +621,52 @@ fn assess(
             None => groups.push((l, vec![c.positions[v as usize]])),
         }
     }
-    let rim: Vec<DVec3> = section.regions[region]
-        .loops
+    // Each region's rim, with the pieces it bounds (for one region, every piece: both sides).
+    let rims: Vec<(Vec<DVec3>, Vec<u32>)> = regions
         .iter()
-        .flat_map(|&l| section.loops[l].iter().map(|&p| section.points[p as usize]))
+        .map(|&r| {
+            let points = section.regions[r]
+                .loops
+                .iter()
+                .flat_map(|&l| section.loops[l].iter());
+            let rim = points
+                .clone()
+                .map(|&p| section.points[p as usize])
+                .collect();
+            let mut sides: Vec<u32> = points
+                .flat_map(|&p| {
+                    let e = &search.edges.edges[section.point_edge[p as usize] as usize];
+                    [labels[e.a as usize], labels[e.b as usize]]
+                })
+                .collect();
+            sides.sort_unstable();
+            sides.dedup();
+            (rim, sides)
+        })
         .collect();
     let knot_label = labels[knot_vertex];
     let pieces = groups.len();
     let volume_of = |label: u32| volumes.iter().find(|v| v.0 == label).map_or(0.0, |v| v.1);
     let (mut knot_piece, mut others) = (None, Vec::new());
     for (label, mut pts) in groups {
-        pts.extend_from_slice(&rim);
+        // The knot is the last sampled point of its group, before the rims.
+        let probe = pts.len() - 1;
+        for (rim, sides) in &rims {
+            if regions.len() == 1 || sides.contains(&label) {
+                pts.extend_from_slice(rim);
+            }
+        }
         if pts.len() < 4 {
             continue;
         }
         if label == knot_label {
-            // The knot is the last sampled point of its group, before the rim.
-            let probe = pts.len() - rim.len() - 1;
             knot_piece = Some((volume_of(label), pts, probe));
         } else {
-            others.push((volume_of(label), pts));
+            others.push(Other {
+                volume: volume_of(label),
+                points: pts,
+                hull: OnceLock::new(),
+            });
         }
     }
     Assessed {
@@ -566,6 +676,7 @@ fn assess(
         knot_piece,
         knot_normal,
         knot: OnceLock::new(),
+        across: through.then(|| c.positions[knot_vertex]),
         others,
         score: OnceLock::new(),
     }
@@ -595,27 +706,33 @@ fn piece_volumes(c: &Component, labels: &[u32], s: &Section) -> Vec<(u32, f64)> 
     by_label
 }
 
-/// The piece each vertex would fall in if `region` were cut: vertices join along every edge except
-/// those crossing the region's loops, and each side's cap joins all the vertices it touches (by
-/// union–find; [`Links::pieces`] finds the same faster where the edges connect every vertex).
-fn virtual_pieces(c: &Component, edges: &Edges, s: &Section, region: usize) -> Vec<u32> {
-    let chosen: Vec<bool> = (0..s.loops.len())
-        .map(|l| s.regions[region].loops.contains(&l))
+/// The piece each vertex would fall in if `regions` were cut: vertices join along every edge
+/// except those crossing the regions' loops, and each side's cap of each region joins all the
+/// vertices it touches (by union–find; [`Links::pieces`] finds the same faster for one region where
+/// the edges connect every vertex).
+fn virtual_pieces(c: &Component, edges: &Edges, s: &Section, regions: &[usize]) -> Vec<u32> {
+    // The position in `regions` of the region holding each loop, if chosen.
+    let chosen: Vec<Option<usize>> = (0..s.loops.len())
+        .map(|l| {
+            regions
+                .iter()
+                .position(|&r| s.regions[r].loops.contains(&l))
+        })
         .collect();
     let mut uf = UnionFind::new(c.positions.len());
-    let (mut neg, mut pos): (Option<u32>, Option<u32>) = (None, None);
+    // Per chosen region, a vertex of its negative and of its positive side once met.
+    let mut reps: Vec<[Option<u32>; 2]> = vec![[None; 2]; regions.len()];
     for (i, e) in edges.edges.iter().enumerate() {
         let p = s.edge_point[i];
-        if p == u32::MAX || !chosen[s.point_loop[p as usize] as usize] {
+        let Some(k) = (p != u32::MAX)
+            .then(|| chosen[s.point_loop[p as usize] as usize])
+            .flatten()
+        else {
             uf.union(e.a, e.b);
             continue;
-        }
+        };
         for v in [e.a, e.b] {
-            let rep = if s.positive[v as usize] {
-                &mut pos
-            } else {
-                &mut neg
-            };
+            let rep = &mut reps[k][usize::from(s.positive[v as usize])];
             match *rep {
                 Some(r) => uf.union(r, v),
                 None => *rep = Some(v),
@@ -762,7 +879,7 @@ mod tests {
                         continue;
                     };
                     for region in 0..s.regions.len() {
-                        let a = virtual_pieces(&c, &edges, &s, region);
+                        let a = virtual_pieces(&c, &edges, &s, &[region]);
                         let b = links.pieces(&edges, &s, region);
                         // The same partition: the labels correspond one to one.
                         let distinct = |mut l: Vec<(u32, u32)>| {

@@ -127,6 +127,12 @@ impl Section {
 
     /// The region whose boundary passes nearest to `p` (the region that resolves a knot at `p`).
     pub fn region_near(&self, p: DVec3) -> Option<usize> {
+        self.regions_by_nearness(p).first().map(|r| r.0)
+    }
+
+    /// Every region with the distance from `p`, projected on the plane, to its boundary, nearest
+    /// first (ties in region order).
+    pub fn regions_by_nearness(&self, p: DVec3) -> Vec<(usize, f64)> {
         let (u, v) = self.plane.basis();
         let q = DVec2::new(u.dot(p), v.dot(p));
         let dist = |r: &Region| {
@@ -135,8 +141,11 @@ impl Section {
                 .map(|&l| loop_distance(&self.project(&self.loops[l], u, v), q))
                 .fold(f64::INFINITY, f64::min)
         };
-        (0..self.regions.len())
-            .min_by(|&a, &b| dist(&self.regions[a]).total_cmp(&dist(&self.regions[b])))
+        let mut by: Vec<(usize, f64)> = (0..self.regions.len())
+            .map(|k| (k, dist(&self.regions[k])))
+            .collect();
+        by.sort_by(|a, b| a.1.total_cmp(&b.1));
+        by
     }
 
     /// The loop's points in the plane's 2D coordinates.

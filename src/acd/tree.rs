@@ -36,9 +36,15 @@ pub struct Part {
     pub cut: Option<Cut>,
 }
 
-/// The tag of the caps of a cut found but not made yet ([`Decomposition::plan_split`]): no opening
-/// has that id ([`super::component::SURFACE`] is `u32::MAX`).
+/// The tag of the caps of the first region of a cut found but not made yet
+/// ([`Decomposition::plan_split`]), the next region's one less: no opening has such an id
+/// ([`super::component::SURFACE`] is `u32::MAX`).
 const PLANNED: u32 = u32::MAX - 1;
+
+/// The tag of the caps of region `k` of a planned cut.
+fn planned(k: usize) -> u32 {
+    PLANNED - k as u32
+}
 
 /// A cut of a part found by [`Decomposition::plan_split`]: its plane, and its pieces with their
 /// facts (caps tagged [`PLANNED`] until the cut is made).
@@ -46,6 +52,8 @@ const PLANNED: u32 = u32::MAX - 1;
 pub struct PlannedSplit {
     part: usize,
     plane: Plane,
+    /// How many regions it cuts (each an opening).
+    regions: usize,
     pieces: Vec<(Component, Facts)>,
 }
 
@@ -69,13 +77,13 @@ impl Facts {
     }
 }
 
-/// A cut made in a part: its plane and the opening it created.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A cut made in a part: its plane and the openings it created (one per region it cut).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Cut {
-    /// The cutting plane; the opening's caps lie in it.
+    /// The cutting plane; the openings' caps lie in it.
     pub plane: Plane,
-    /// The id of the opening (the tag of its cap triangles).
-    pub opening: u32,
+    /// The ids of the openings (the tags of their cap triangles).
+    pub openings: std::ops::Range<u32>,
 }
 
 /// A hierarchical decomposition of a solid.
@@ -175,7 +183,7 @@ impl Decomposition {
         if !self.parts[i].children.is_empty() {
             return Err(Error::Internal(format!("part {i} is already split")));
         }
-        let Some((plane, pieces)) = self.find_cut(i, PLANNED)? else {
+        let Some((plane, regions, pieces)) = self.find_cut(i)? else {
             return Ok(None);
         };
         let facts = pieces
@@ -185,42 +193,49 @@ impl Decomposition {
         Ok(Some(PlannedSplit {
             part: i,
             plane,
+            regions,
             pieces: pieces.into_iter().zip(facts).collect(),
         }))
     }
 
     /// Makes a cut found by [`Decomposition::plan_split`]: its caps get the next opening id, and
     /// its pieces become the part's children, which are returned.
-    pub fn make_split(&mut self, planned: PlannedSplit) -> Result<Vec<usize>> {
+    pub fn make_split(&mut self, split: PlannedSplit) -> Result<Vec<usize>> {
         let PlannedSplit {
             part: i,
             plane,
+            regions,
             pieces,
-        } = planned;
+        } = split;
         if !self.parts[i].children.is_empty() {
             return Err(Error::Internal(format!("part {i} is already split")));
         }
-        let opening = self.opening_planes.len() as u32;
-        self.opening_planes.push(plane);
-        self.parts[i].cut = Some(Cut { plane, opening });
+        let first = self.opening_planes.len() as u32;
+        self.opening_planes
+            .extend(std::iter::repeat_n(plane, regions));
+        self.parts[i].cut = Some(Cut {
+            plane,
+            openings: first..first + regions as u32,
+        });
         self.parts[i].edges = topology::Edges::default();
         let mut ids = Vec::with_capacity(pieces.len());
         for (mut piece, facts) in pieces {
-            piece
-                .tags
-                .iter_mut()
-                .filter(|t| **t == PLANNED)
-                .for_each(|t| *t = opening);
+            for t in piece.tags.iter_mut() {
+                if let Some(k) = (0..regions).find(|&k| *t == planned(k)) {
+                    *t = first + k as u32;
+                }
+            }
             ids.push(self.push_measured(piece, facts, Some(i))?);
         }
         self.parts[i].children = ids.clone();
         Ok(ids)
     }
 
-    /// The cut of part `i` and its pieces (caps tagged `opening`), if one can be made. A handle is
+    /// The cut of part `i`, how many regions it cuts and its pieces (caps tagged [`planned`]), if
+    /// one can be made. A handle is
     /// opened, an opened ring separated, where a cut does that; otherwise (and for any other part)
     /// the knot is resolved, by the best cut there is; failing that, the next deepest pockets.
-    fn find_cut(&self, i: usize, opening: u32) -> Result<Option<(Plane, Vec<Component>)>> {
+    fn find_cut(&self, i: usize) -> Result<Option<(Plane, usize, Vec<Component>)>> {
         let c = &self.parts[i].component;
         let edges = &self.parts[i].edges;
         let eps = 1e-9 * self.diagonal;
@@ -241,7 +256,7 @@ impl Decomposition {
             goal,
             eps,
         };
-        let first = |s: &Search, list| first_cut(s, list, opening, self.min_piece);
+        let first = |s: &Search, list| first_cut(s, list, self.min_piece);
         for (goal, knot, knot_normal) in goals {
             let s = search(goal, knot, knot_normal, m.concavity);
             let planes = Planes::new(&s);
@@ -392,21 +407,18 @@ pub fn acd(d: &mut Decomposition, opts: &AcdOptions) -> Result<()> {
 }
 
 /// The first of the best [`TRIED`] `candidates` of `search` that can be cut and leaves no sliver and no
-/// piece shorter than `min_piece`: its plane and pieces.
+/// piece shorter than `min_piece`: its plane, how many regions it cuts, and its pieces (the caps
+/// of region k tagged [`planned`]`(k)`).
 fn first_cut(
     search: &Search,
     candidates: Vec<Candidate>,
-    opening: u32,
     min_piece: f64,
-) -> Option<(Plane, Vec<Component>)> {
+) -> Option<(Plane, usize, Vec<Component>)> {
     for cand in candidates.into_iter().take(TRIED) {
-        let Ok(pieces) = cut(
-            search.component,
-            search.edges,
-            &cand.section,
-            cand.region,
-            opening,
-        ) else {
+        let caps: Vec<(usize, u32)> = (cand.regions.iter().enumerate())
+            .map(|(k, &r)| (r, planned(k)))
+            .collect();
+        let Ok(pieces) = cut(search.component, search.edges, &cand.section, &caps) else {
             continue;
         };
         let sliver = pieces
@@ -419,7 +431,7 @@ fn first_cut(
         if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= MIN_BULK) || crumb {
             continue;
         }
-        return Some((cand.section.plane, pieces));
+        return Some((cand.section.plane, caps.len(), pieces));
     }
     None
 }

@@ -325,17 +325,49 @@ fn slab_centroid(axis: &Axis, t: f64, link: f64, positions: &[DVec3]) -> Option<
     (n > 0).then(|| sum / n as f64)
 }
 
-/// Points spread over the hull's surface with area weights (three per triangle), for fitting PA.
+/// Points spread over the hull's surface with area weights, for fitting PA: each triangle split
+/// into n² equal ones (n from its longest side against [`SAMPLE_SPACING`] of the hull's size, at
+/// most [`MAX_SPLIT`]), three points in each. Three points a triangle integrate a squared distance
+/// exactly but not a distance, so with one triangle each the sum PA minimises changed with the way
+/// a flat facet (a cut's cap) happened to be triangulated, which rounding decides: on the stick
+/// figure, turned and scaled copies had joints up to 1.2e-3 of the diagonal apart; split, under
+/// 2e-5 (`tests/sss.rs`, rigid motion).
 fn surface_samples(verts: &[DVec3], tris: &[[u32; 3]]) -> (Vec<DVec3>, Vec<f64>) {
+    let size = Aabb::around(verts.iter().copied()).map_or(0.0, |b| b.diagonal());
+    let spacing = SAMPLE_SPACING * size;
     let mut pts = Vec::with_capacity(tris.len() * 3);
     let mut w = Vec::with_capacity(tris.len() * 3);
     for t in tris {
         let [a, b, c] = t.map(|i| verts[i as usize]);
-        let area = 0.5 * (b - a).cross(c - a).length();
-        for (x, y, z) in [(4.0, 1.0, 1.0), (1.0, 4.0, 1.0), (1.0, 1.0, 4.0)] {
-            pts.push((a * x + b * y + c * z) / 6.0);
-            w.push(area / 3.0);
+        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+        let n = if spacing > 0.0 {
+            ((longest / spacing).ceil() as usize).clamp(1, MAX_SPLIT)
+        } else {
+            1
+        };
+        let weight = 0.5 * (b - a).cross(c - a).length() / (3 * n * n) as f64;
+        let (u, v) = ((b - a) / n as f64, (c - a) / n as f64);
+        let at = |i: usize, j: usize| a + u * i as f64 + v * j as f64;
+        let mut sample = |p: [DVec3; 3]| {
+            for (x, y, z) in [(4.0, 1.0, 1.0), (1.0, 4.0, 1.0), (1.0, 1.0, 4.0)] {
+                pts.push((p[0] * x + p[1] * y + p[2] * z) / 6.0);
+                w.push(weight);
+            }
+        };
+        for i in 0..n {
+            for j in 0..n - i {
+                sample([at(i, j), at(i + 1, j), at(i, j + 1)]);
+                if i + j + 2 <= n {
+                    sample([at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
+                }
+            }
         }
     }
     (pts, w)
 }
+
+/// The spacing of PA's samples on a hull's surface, as a share of the hull's diagonal.
+const SAMPLE_SPACING: f64 = 1.0 / 32.0;
+
+/// The most pieces a side of a hull triangle is split into for PA's samples.
+const MAX_SPLIT: usize = 3;
