@@ -173,12 +173,94 @@ impl Queue {
     }
 }
 
+/// The live triangles around each vertex, in no particular order: each vertex's in one run of a
+/// shared buffer (so a vertex's triangles sit together in memory and no vertex owns an
+/// allocation). A run that outgrows its room moves to the end of the buffer with twice the room.
+struct Rings {
+    /// Per vertex: where its run starts, how long it is and how long it may grow in place.
+    runs: Vec<Run>,
+    slots: Vec<u32>,
+}
+
+#[derive(Clone, Copy)]
+struct Run {
+    start: u32,
+    len: u32,
+    room: u32,
+}
+
+impl Rings {
+    /// Rings with room for `count[v]` triangles around each vertex `v`, and some to spare.
+    fn with_room(count: &[u32]) -> Rings {
+        let mut start = 0u32;
+        let runs = count
+            .iter()
+            .map(|&c| {
+                let room = c + c / 2 + 2;
+                let run = Run {
+                    start,
+                    len: 0,
+                    room,
+                };
+                start += room;
+                run
+            })
+            .collect();
+        Rings {
+            runs,
+            slots: vec![0; start as usize],
+        }
+    }
+
+    fn of(&self, v: u32) -> &[u32] {
+        let r = self.runs[v as usize];
+        &self.slots[r.start as usize..(r.start + r.len) as usize]
+    }
+
+    fn len(&self, v: u32) -> usize {
+        self.runs[v as usize].len as usize
+    }
+
+    fn push(&mut self, v: u32, t: u32) {
+        let r = &mut self.runs[v as usize];
+        if r.len == r.room {
+            let start = self.slots.len() as u32;
+            self.slots
+                .extend_from_within(r.start as usize..(r.start + r.len) as usize);
+            r.room *= 2;
+            self.slots.resize((start + r.room) as usize, 0);
+            r.start = start;
+        }
+        self.slots[(r.start + r.len) as usize] = t;
+        r.len += 1;
+    }
+
+    /// Removes triangle `t` from around `v`, if it is there.
+    fn remove(&mut self, v: u32, t: u32) {
+        let r = &mut self.runs[v as usize];
+        let run = &mut self.slots[r.start as usize..(r.start + r.len) as usize];
+        if let Some(i) = run.iter().position(|&x| x == t) {
+            run[i] = run[run.len() - 1];
+            r.len -= 1;
+        }
+    }
+
+    /// Empties the run of `v` into `out`.
+    fn take(&mut self, v: u32, out: &mut Vec<u32>) {
+        out.clear();
+        out.extend_from_slice(self.of(v));
+        self.runs[v as usize].len = 0;
+    }
+}
+
 struct State {
     positions: Vec<DVec3>,
     triangles: Vec<[u32; 3]>,
     alive: Vec<bool>,
     /// Triangles around each vertex (live ones only).
-    around: Vec<Vec<u32>>,
+    around: Rings,
+    /// Scratch for the triangles moved by a collapse.
+    moved: Vec<u32>,
     quadric: Vec<Quadric>,
     version: Vec<u32>,
     /// Scratch marks for the link condition, and the last stamp used.
@@ -193,14 +275,18 @@ impl State {
         let positions = mesh.positions().to_vec();
         let triangles = mesh.triangles().to_vec();
         let n = positions.len();
-        let mut around = vec![Vec::new(); n];
+        let mut count = vec![0u32; n];
+        for &v in triangles.iter().flatten() {
+            count[v as usize] += 1;
+        }
+        let mut around = Rings::with_room(&count);
         let mut quadric = vec![Quadric::default(); n];
         for (t, tri) in triangles.iter().enumerate() {
             let [a, b, c] = tri.map(|v| positions[v as usize]);
             let normal = (b - a).cross(c - a).normalize_or_zero();
             let q = Quadric::plane(normal, -normal.dot(a));
             for &v in tri {
-                around[v as usize].push(t as u32);
+                around.push(v, t as u32);
                 quadric[v as usize] = quadric[v as usize].add(&q);
             }
         }
@@ -209,6 +295,7 @@ impl State {
             positions,
             triangles,
             around,
+            moved: Vec::new(),
             quadric,
             version: vec![0; n],
             mark: vec![0; n],
@@ -268,7 +355,8 @@ impl State {
     fn neighbours(&self, v: u32, n: &mut Vec<u32>) {
         n.clear();
         n.extend(
-            self.around[v as usize]
+            self.around
+                .of(v)
                 .iter()
                 .flat_map(|&t| self.triangles[t as usize])
                 .filter(|&w| w != v),
@@ -282,20 +370,20 @@ impl State {
         // neighbours that carry the mark.
         self.stamp += 2;
         let (in_b, seen) = (self.stamp, self.stamp + 1);
-        for &t in &self.around[b as usize] {
+        let mark = &mut self.mark;
+        for &t in self.around.of(b) {
             for w in self.triangles[t as usize] {
-                self.mark[w as usize] = in_b;
+                mark[w as usize] = in_b;
             }
         }
         let mut shared = [u32::MAX; 2];
         let mut count = 0;
-        for i in 0..self.around[a as usize].len() {
-            let t = self.around[a as usize][i];
+        for &t in self.around.of(a) {
             for w in self.triangles[t as usize] {
-                if w == a || w == b || self.mark[w as usize] != in_b {
+                if w == a || w == b || mark[w as usize] != in_b {
                     continue;
                 }
-                self.mark[w as usize] = seen;
+                mark[w as usize] = seen;
                 if count < 2 {
                     shared[count] = w;
                 }
@@ -303,13 +391,10 @@ impl State {
             }
         }
         // On a closed manifold a vertex has as many neighbours as triangles around it.
-        if count != 2 || shared.iter().any(|&w| self.around[w as usize].len() <= 3) {
+        if count != 2 || shared.iter().any(|&w| self.around.len(w) <= 3) {
             return false;
         }
-        for &t in self.around[a as usize]
-            .iter()
-            .chain(&self.around[b as usize])
-        {
+        for &t in self.around.of(a).iter().chain(self.around.of(b)) {
             let tri = self.triangles[t as usize];
             if tri.contains(&a) && tri.contains(&b) {
                 continue;
@@ -335,21 +420,23 @@ impl State {
 
     /// Collapses b into a, which moves to `p`.
     fn collapse(&mut self, a: u32, b: u32, p: DVec3) {
-        let moved = std::mem::take(&mut self.around[b as usize]);
-        for t in moved {
+        let mut moved = std::mem::take(&mut self.moved);
+        self.around.take(b, &mut moved);
+        for &t in &moved {
             let tri = &mut self.triangles[t as usize];
             if tri.contains(&a) {
                 self.alive[t as usize] = false;
                 for v in *tri {
                     if v != b {
-                        self.around[v as usize].retain(|&x| x != t);
+                        self.around.remove(v, t);
                     }
                 }
             } else {
                 tri.iter_mut().filter(|v| **v == b).for_each(|v| *v = a);
-                self.around[a as usize].push(t);
+                self.around.push(a, t);
             }
         }
+        self.moved = moved;
         self.positions[a as usize] = p;
         self.quadric[a as usize] = self.quadric[a as usize].add(&self.quadric[b as usize]);
         self.version[a as usize] += 1;
