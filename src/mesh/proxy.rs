@@ -169,9 +169,10 @@ fn outside(
     let r2 = (close * close) as f32;
     let grown = edt::squared_distance(lattice, skin);
     let far = flood::from_border(lattice, |i| grown[i] > r2, None);
-    let back = edt::squared_distance(lattice, |i| far[i]);
-    let mut open: Vec<bool> = back.iter().map(|&b| b <= r2).collect();
     let slack2 = (close as f64 + REACH_SLACK).powi(2) as f32;
+    // Only compared with r2 and slack2 (which is larger): exact up to slack2 is enough.
+    let back = edt::squared_distance_within(lattice, |i| far[i], slack2);
+    let mut open: Vec<bool> = back.iter().map(|&b| b <= r2).collect();
     open_band_slack(mesh, lattice, band, |i| back[i] <= slack2, &mut open);
     let exterior = flood::from_border(lattice, |_| true, Some(blocked));
     seal::open_unsealing_fills(mesh, lattice, blocked, &exterior, &grown, &mut open);
