@@ -167,14 +167,20 @@ fn outside(
             .is_some_and(|d| d <= SURFACE_BAND * lattice.h)
     };
     let r2 = (close * close) as f32;
-    let grown = edt::squared_distance(lattice, skin);
-    let far = flood::from_border(lattice, |i| grown[i] > r2, None);
-    let slack2 = (close as f64 + REACH_SLACK).powi(2) as f32;
-    // Only compared with r2 and slack2 (which is larger): exact up to slack2 is enough.
-    let back = edt::squared_distance_within(lattice, |i| far[i], slack2);
-    let mut open: Vec<bool> = back.iter().map(|&b| b <= r2).collect();
-    open_band_slack(mesh, lattice, band, |i| back[i] <= slack2, &mut open);
-    let exterior = flood::from_border(lattice, |_| true, Some(blocked));
+    // The flood fill of the exterior (serial) runs beside the closing.
+    let (exterior, (grown, mut open)) = rayon::join(
+        || flood::from_border(lattice, |_| true, Some(blocked)),
+        || {
+            let grown = edt::squared_distance(lattice, skin);
+            let far = flood::from_border(lattice, |i| grown[i] > r2, None);
+            let slack2 = (close as f64 + REACH_SLACK).powi(2) as f32;
+            // Only compared with r2 and slack2 (which is larger): exact up to slack2 is enough.
+            let back = edt::squared_distance_within(lattice, |i| far[i], slack2);
+            let mut open: Vec<bool> = back.iter().map(|&b| b <= r2).collect();
+            open_band_slack(mesh, lattice, band, |i| back[i] <= slack2, &mut open);
+            (grown, open)
+        },
+    );
     seal::open_unsealing_fills(mesh, lattice, blocked, &exterior, &grown, &mut open);
     (
         flood::from_border(lattice, |i| open[i], Some(blocked)),
@@ -270,27 +276,45 @@ fn signed_field(
 /// removes tunnels and specks one node wide that the labels leave where surfaces come within a
 /// voxel of each other. It adds about (h²/4)·∇²f, so it keeps planes exactly and moves a surface
 /// inward by about h²(κ₁ + κ₂)/4 for principal curvatures κ₁, κ₂.
-fn blur(lattice: &Lattice, mut field: Vec<f32>) -> Vec<f32> {
-    let [nx, ny, _] = lattice.dims;
-    for axis in 0..3 {
-        let (s, n) = (lattice.stride(axis), lattice.dims[axis]);
-        let old = field;
-        let mut out = vec![0.0f32; old.len()];
-        out.par_chunks_mut(nx).enumerate().for_each(|(row, dst)| {
-            let (j, k) = (row % ny, row / ny);
-            for (i, v) in dst.iter_mut().enumerate() {
-                let at = row * nx + i;
-                let c = [i, j, k][axis];
-                *v = if c == 0 || c + 1 == n {
-                    old[at]
-                } else {
-                    0.25 * old[at - s] + 0.5 * old[at] + 0.25 * old[at + s]
-                };
+fn blur(lattice: &Lattice, field: Vec<f32>) -> Vec<f32> {
+    let [nx, ny, nz] = lattice.dims;
+    let blend = |out: &mut [f32], before: &[f32], at: &[f32], after: &[f32]| {
+        for (((o, &b), &a), &c) in out.iter_mut().zip(before).zip(at).zip(after) {
+            *o = 0.25 * b + 0.5 * a + 0.25 * c;
+        }
+    };
+    let mut along_x = field.clone();
+    along_x
+        .par_chunks_mut(nx)
+        .zip(field.par_chunks(nx))
+        .for_each(|(out, row)| {
+            if nx > 2 {
+                blend(&mut out[1..nx - 1], row, &row[1..], &row[2..]);
             }
         });
-        field = out;
-    }
-    field
+    let mut along_y = along_x.clone();
+    along_y
+        .par_chunks_mut(nx * ny)
+        .zip(along_x.par_chunks(nx * ny))
+        .for_each(|(out, plane)| {
+            for j in 1..ny.saturating_sub(1) {
+                let row = |j: usize| &plane[nx * j..nx * (j + 1)];
+                blend(
+                    &mut out[nx * j..nx * (j + 1)],
+                    row(j - 1),
+                    row(j),
+                    row(j + 1),
+                );
+            }
+        });
+    let mut along_z = along_y.clone();
+    let plane = |k: usize| &along_y[nx * ny * k..nx * ny * (k + 1)];
+    along_z
+        .par_chunks_mut(nx * ny)
+        .enumerate()
+        .filter(|&(k, _)| k > 0 && k + 1 < nz)
+        .for_each(|(k, out)| blend(out, plane(k - 1), plane(k), plane(k + 1)));
+    along_z
 }
 
 /// Whether the surface nearest to outside node `i` (in the band) has the outside behind it too:

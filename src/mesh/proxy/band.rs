@@ -51,11 +51,12 @@ impl Band {
     /// The packed distance from node `j` to the nearest of its neighbours' nearest triangles.
     fn nearest_of_neighbours(&self, mesh: &Mesh, lattice: &Lattice, j: usize) -> u64 {
         let p = lattice.position(lattice.coords(j));
-        let mut tried: Vec<usize> = Vec::with_capacity(26);
+        let (mut tried, mut count) = ([0; 26], 0);
         let mut best = u64::MAX;
         for t in lattice.neighbours26(j).filter_map(|n| self.triangle(n)) {
-            if !tried.contains(&t) {
-                tried.push(t);
+            if !tried[..count].contains(&t) {
+                tried[count] = t;
+                count += 1;
                 best = best.min(pack((closest_point(p, mesh.corners(t)) - p).length(), t));
             }
         }

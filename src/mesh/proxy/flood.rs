@@ -1,6 +1,7 @@
 //! Flood fill of the lattice from its border, along the six axis edges.
 
 use super::lattice::Lattice;
+use rayon::prelude::*;
 
 /// The nodes reachable from the border through nodes where `open` holds, stepping along axis edges
 /// not marked in `blocked` (bit `a` of a node: its edge to the +`a` neighbour; `None` blocks
@@ -8,12 +9,29 @@ use super::lattice::Lattice;
 /// give the next seeds. Linear in the number of nodes.
 pub(super) fn from_border(
     lattice: &Lattice,
-    open: impl Fn(usize) -> bool,
+    open: impl Fn(usize) -> bool + Sync,
     blocked: Option<&[u8]>,
 ) -> Vec<bool> {
+    let mut state: Vec<u8> = (0..lattice.len())
+        .into_par_iter()
+        .map(|i| if open(i) { OPEN } else { CLOSED })
+        .collect();
+    match blocked {
+        Some(b) => fill(lattice, &mut state, |i, axis| b[i] & (1 << axis) == 0),
+        None => fill(lattice, &mut state, |_, _| true),
+    }
+    state.into_par_iter().map(|s| s == REACHED).collect()
+}
+
+/// The states of a node during a fill.
+const CLOSED: u8 = 0;
+const OPEN: u8 = 1;
+const REACHED: u8 = 2;
+
+/// Marks `REACHED` the `OPEN` nodes of `state` that the border reaches along the edges where
+/// `free(node, axis)` holds (the edge from the node to its +`axis` neighbour).
+fn fill(lattice: &Lattice, state: &mut [u8], free: impl Fn(usize, usize) -> bool) {
     let [nx, ny, nz] = lattice.dims;
-    let free = |i: usize, axis: usize| blocked.is_none_or(|b| b[i] & (1 << axis) == 0);
-    let mut reached = vec![false; lattice.len()];
     let mut seeds: Vec<(usize, usize, usize)> = Vec::new();
     for k in 0..nz {
         for j in 0..ny {
@@ -24,19 +42,17 @@ pub(super) fn from_border(
     }
     while let Some((i, j, k)) = seeds.pop() {
         let row = nx * (j + ny * k);
-        if reached[row + i] || !open(row + i) {
+        if state[row + i] != OPEN {
             continue;
         }
         let (mut lo, mut hi) = (i, i);
-        while lo > 0 && free(row + lo - 1, 0) && !reached[row + lo - 1] && open(row + lo - 1) {
+        while lo > 0 && free(row + lo - 1, 0) && state[row + lo - 1] == OPEN {
             lo -= 1;
         }
-        while hi + 1 < nx && free(row + hi, 0) && !reached[row + hi + 1] && open(row + hi + 1) {
+        while hi + 1 < nx && free(row + hi, 0) && state[row + hi + 1] == OPEN {
             hi += 1;
         }
-        reached[row + lo..=row + hi]
-            .iter_mut()
-            .for_each(|r| *r = true);
+        state[row + lo..=row + hi].fill(REACHED);
         for (axis, dj, dk, up) in [
             (1, 1, 0, true),
             (1, 1, 0, false),
@@ -59,7 +75,7 @@ pub(super) fn from_border(
             for x in lo..=hi {
                 let edge = if up { row + x } else { next + x };
                 let n = next + x;
-                let ok = free(edge, axis) && !reached[n] && open(n);
+                let ok = state[n] == OPEN && free(edge, axis);
                 if ok && fresh {
                     seeds.push((x, jj, kk));
                 }
@@ -68,7 +84,6 @@ pub(super) fn from_border(
             }
         }
     }
-    reached
 }
 
 #[cfg(test)]

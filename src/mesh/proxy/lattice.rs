@@ -51,7 +51,13 @@ impl Lattice {
     /// The up to 26 nodes around node `i` (sharing a face, an edge or a corner of a voxel).
     pub fn neighbours26(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
         let c = self.coords(i);
+        let inner = (0..3).all(|a| c[a] > 0 && c[a] + 1 < self.dims[a]);
+        let (sy, sz) = (self.dims[0], self.dims[0] * self.dims[1]);
         (0..27).filter(|&m| m != 13).filter_map(move |m| {
+            if inner {
+                // (i + dx + dy·sy + dz·sz) with each of dx, dy, dz in -1..=1, without wrapping.
+                return Some(i + m % 3 + (m / 3) % 3 * sy + m / 9 * sz - 1 - sy - sz);
+            }
             let mut n = [0; 3];
             for (a, d) in [m % 3, (m / 3) % 3, m / 9].into_iter().enumerate() {
                 n[a] = (c[a] + d).checked_sub(1).filter(|&x| x < self.dims[a])?;
@@ -77,25 +83,30 @@ impl Lattice {
     }
 
     /// The nodes within one step (of the 26 directions) of a node of `set`: three passes of a
-    /// three-wide maximum along the axes, linear in the number of nodes.
+    /// three-wide maximum along the axes, linear in the number of nodes (along y and z on whole
+    /// rows at once).
     pub fn dilate(&self, set: &[bool]) -> Vec<bool> {
         let [nx, ny, _] = self.dims;
-        let mut cur = set.to_vec();
-        for axis in 0..3 {
-            let (s, n) = (self.stride(axis), self.dims[axis]);
-            let old = cur;
-            let mut out = vec![false; old.len()];
-            out.par_chunks_mut(nx).enumerate().for_each(|(row, dst)| {
-                let (j, k) = (row % ny, row / ny);
-                for (i, o) in dst.iter_mut().enumerate() {
-                    let at = row * nx + i;
-                    let c = [i, j, k][axis];
-                    *o = old[at] || (c > 0 && old[at - s]) || (c + 1 < n && old[at + s]);
+        let mut along_x = set.to_vec();
+        along_x
+            .par_chunks_mut(nx)
+            .zip(set.par_chunks(nx))
+            .for_each(|(out, row)| {
+                for i in 0..nx {
+                    out[i] = row[i.saturating_sub(1)..(i + 2).min(nx)].contains(&true);
                 }
             });
-            cur = out;
-        }
-        cur
+        let mut along_y = along_x.clone();
+        along_y
+            .par_chunks_mut(nx * ny)
+            .zip(along_x.par_chunks(nx * ny))
+            .for_each(|(out, plane)| or_neighbour_rows(out, plane, 0, nx));
+        let mut along_z = along_y.clone();
+        along_z
+            .par_chunks_mut(nx * ny)
+            .enumerate()
+            .for_each(|(k, out)| or_neighbour_rows(out, &along_y, k, nx * ny));
+        along_z
     }
 
     /// The lattice coordinates of the node nearest to `p`, clamped to the lattice.
@@ -109,6 +120,23 @@ impl Lattice {
                 0
             }
         })
+    }
+}
+
+/// Ors into each row of `out` (rows `width` long, row `first` of `src` on, where it starts as a
+/// copy of them) the rows of `src` just before and after it.
+fn or_neighbour_rows(out: &mut [bool], src: &[bool], first: usize, width: usize) {
+    let rows = src.len() / width;
+    for (r, o) in out.chunks_mut(width).enumerate() {
+        let r = first + r;
+        for n in [r.checked_sub(1), Some(r + 1).filter(|&n| n < rows)]
+            .into_iter()
+            .flatten()
+        {
+            for (v, &x) in o.iter_mut().zip(&src[n * width..(n + 1) * width]) {
+                *v |= x;
+            }
+        }
     }
 }
 
