@@ -196,18 +196,23 @@ fn open_band_slack(
     mesh: &Mesh,
     lattice: &Lattice,
     band: &Band,
-    slack: impl Fn(usize) -> bool,
+    slack: impl Fn(usize) -> bool + Sync,
     open: &mut [bool],
 ) {
     let mut candidates: Vec<(f64, usize)> = (0..lattice.len())
+        .into_par_iter()
         .filter(|&i| !open[i] && slack(i))
         .filter_map(|i| Some((band.distance(i)?, i)))
         .collect();
     candidates.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+    // The steps depend on the band alone: found once, in parallel.
+    let steps: Vec<[Option<usize>; 2]> = candidates
+        .par_iter()
+        .map(|&(_, i)| away_steps(mesh, lattice, band, i))
+        .collect();
     for _ in 0..2 {
-        for &(_, i) in &candidates {
-            let steps = away_steps(mesh, lattice, band, i);
-            if !open[i] && steps.into_iter().flatten().any(|j| open[j]) {
+        for (&(_, i), steps) in candidates.iter().zip(&steps) {
+            if !open[i] && steps.iter().flatten().any(|&j| open[j]) {
                 open[i] = true;
             }
         }
