@@ -2,8 +2,8 @@
 //! (`sssrig::skeleton::compare`) between the skeleton of a model and the skeleton of
 //!
 //! - **noise**: a copy with every vertex moved along its normal by up to 0.5% of the bounding-box
-//!   diagonal (uniform in ±0.5%); and the same copy skeletonized with the surface filter on
-//!   (`--denoise`), against the original at the defaults;
+//!   diagonal (uniform in ±0.5%), at the defaults (the surface filter on); and the same copy and
+//!   the original both skeletonized with the filter off (`--no-denoise`);
 //! - **pose**: a copy with every joint of a skin turned about a random axis by up to ±15° (uniform),
 //!   the mesh moved by linear blend skinning;
 //! - **motion**: a copy rotated about a random axis, scaled by 0.5 to 2 and moved;
@@ -171,19 +171,19 @@ fn stem(p: &Path) -> String {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Kind {
     Noise,
-    /// The noisy copy's skeleton made with the surface filter on (`--denoise`).
-    NoiseFiltered,
+    /// The noisy copy and the original skeletonized with the surface filter off (`--no-denoise`).
+    NoiseUnfiltered,
     Pose,
     Motion,
 }
 
 impl Kind {
-    const ALL: [Kind; 4] = [Kind::Noise, Kind::NoiseFiltered, Kind::Pose, Kind::Motion];
+    const ALL: [Kind; 4] = [Kind::Noise, Kind::NoiseUnfiltered, Kind::Pose, Kind::Motion];
 
     fn name(self) -> &'static str {
         match self {
             Kind::Noise => "noise 0.5% along normals",
-            Kind::NoiseFiltered => "the same noise, --denoise",
+            Kind::NoiseUnfiltered => "the same noise, --no-denoise",
             Kind::Pose => "posed ±15° per joint",
             Kind::Motion => "rotated and scaled",
         }
@@ -234,6 +234,7 @@ impl Row {
 fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
     let model = Model::load(&m.file)?;
     let original = skeleton(&model.mesh)?;
+    let unfiltered = skeleton_with(&model.mesh, None)?;
     // The posed copies are made from the artist's file when there is one, and compared with the
     // skeleton of that file in its bind pose (the same mesh as the unrigged one, to float rounding).
     let (posing, skin, posed_with) = match &m.artist {
@@ -273,8 +274,12 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
         for seed in 1..=seeds {
             let mut rng = Lcg(seed);
             let (base, copied) = match copy {
-                Kind::Noise | Kind::NoiseFiltered => (
+                Kind::Noise => (
                     &original,
+                    perturb::noisy(&model.mesh, NOISE * diagonal, &mut rng),
+                ),
+                Kind::NoiseUnfiltered => (
+                    &unfiltered,
                     perturb::noisy(&model.mesh, NOISE * diagonal, &mut rng),
                 ),
                 Kind::Pose => (&pose_original, skin.posed(&posing, &mut rng)),
@@ -283,7 +288,7 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
             if let (Kind::Pose, Ok(c)) = (copy, &copied) {
                 moves.push(mean_move(&posing.mesh, c) / diagonal);
             }
-            let filter = (copy == Kind::NoiseFiltered).then(Default::default);
+            let filter = (copy != Kind::NoiseUnfiltered).then(Default::default);
             match copied.and_then(|c| skeleton_with(&c, filter)) {
                 Ok(s) => {
                     let d = distances(base, &s);
@@ -307,10 +312,10 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
 
 /// SSS's skeleton of `mesh` with the default options (as `sssrig skeleton` makes it).
 fn skeleton(mesh: &Mesh) -> sssrig::Result<Skeleton> {
-    skeleton_with(mesh, None)
+    skeleton_with(mesh, Some(Default::default()))
 }
 
-/// The same with the surface filter `denoise` (`sssrig skeleton --denoise`).
+/// The same with the surface filter `denoise` (`None`: `sssrig skeleton --no-denoise`).
 fn skeleton_with(
     mesh: &Mesh,
     denoise: Option<sssrig::mesh::denoise::DenoiseOptions>,

@@ -118,8 +118,13 @@ struct SssArgs {
     /// when its error is within τ, so thin limbs and tails get bones; 0 leaves only τ (the paper).
     #[arg(long, default_value_t = 0.03)]
     max_concavity: f64,
-    /// Filter surface noise out before the decomposition (for scans; sharp edges are kept).
+    /// Do not filter surface noise out before the decomposition (it is filtered by default; flat
+    /// faces and sharp edges are kept exactly).
     #[arg(long)]
+    no_denoise: bool,
+    /// Filter surface noise out before the decomposition: the default (kept so that scripts that
+    /// ask for it still run).
+    #[arg(long, hide = true, conflicts_with = "no_denoise")]
     denoise: bool,
 }
 
@@ -158,7 +163,7 @@ impl SssArgs {
 
     fn solid_options(&self) -> sssrig::solid::SolidOptions {
         sssrig::solid::SolidOptions {
-            denoise: self.denoise.then(Default::default),
+            denoise: (!self.no_denoise).then(Default::default),
             ..Default::default()
         }
     }

@@ -45,8 +45,11 @@ pub struct SolidOptions {
     /// The proxy is simplified ([`decimate`]) while every moved vertex stays within this many
     /// voxels of the planes it replaces; 0 keeps the iso-surface as it is.
     pub simplify: f64,
-    /// The filter that takes surface noise out of a solid made from the input's own surface
-    /// (for scans and other noisy input; `None`, the default, leaves the surface as it is).
+    /// The filter that takes surface noise out of a solid made from the input's own surface (on by
+    /// default: flat faces and sharp edges come out exactly, a clean curved surface moves a
+    /// little; noise of 0.5% of the diagonal otherwise leaves thin limbs about 70% convex and
+    /// they are cut into pieces); `None` leaves the surface as it is. The rig binds the input's
+    /// own vertices either way.
     pub denoise: Option<DenoiseOptions>,
 }
 
@@ -57,7 +60,7 @@ impl Default for SolidOptions {
             max_exact_triangles: 60_000,
             proxy: ProxyOptions::default(),
             simplify: 0.25,
-            denoise: None,
+            denoise: Some(DenoiseOptions::default()),
         }
     }
 }

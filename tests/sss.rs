@@ -66,23 +66,25 @@ fn the_torus_gets_a_cycle() {
 }
 
 #[test]
-fn noise_does_not_change_the_topology_once_filtered() {
-    // The clean figure at the defaults; each noisy copy as a user rigs a noisy scan, with the
-    // surface filter on (without it, 0.5% noise leaves the arms about 70% convex and they are cut
-    // into link-long pieces: D_O² ≈ 20).
+fn noise_does_not_change_the_topology() {
+    // At the defaults the surface filter is on: 0.5% noise would otherwise leave the arms about
+    // 70% convex, and they would be cut into link-long pieces (D_O² ≈ 20).
     let base = shapes::stick_figure();
     let r0 = run(&base, &SssOptions::default());
     let amplitude = 0.005 * base.bbox().diagonal();
-    let filtered = SolidOptions {
-        denoise: Some(Default::default()),
-        ..Default::default()
-    };
-    for seed in [1u64, 2, 3, 4, 5] {
+    for seed in 1u64..=8 {
         let noisy = perturb::noisy(&base, amplitude, &mut perturb::Lcg(seed)).unwrap();
-        let r1 = run_with(&noisy, &filtered, &SssOptions::default());
+        let r1 = run(&noisy, &SssOptions::default());
         let d = distances(r0.skeleton(), r1.skeleton());
         assert_eq!(d.d_o2, 0, "seed {seed}: D_O = {}, D_O² = {}", d.d_o, d.d_o2);
     }
+    // And the filter leaves the clean figure's skeleton as it is.
+    let unfiltered = SolidOptions {
+        denoise: None,
+        ..Default::default()
+    };
+    let r2 = run_with(&base, &unfiltered, &SssOptions::default());
+    assert_eq!(distances(r0.skeleton(), r2.skeleton()).d_o2, 0);
 }
 
 #[test]

@@ -38,7 +38,7 @@ class Params:
     """The rig command's options, as the redo panel shows them (see `sssrig rig --help`)."""
 
     def __init__(self, tau=0.3, method="principal-axis", measure="convexity", min_bone_length=0.03,
-                 max_influences=4, max_concavity=0.03, denoise=False):
+                 max_influences=4, max_concavity=0.03, denoise=True):
         self.tau = tau
         self.method = method
         self.measure = measure
@@ -52,7 +52,7 @@ class Params:
         return ["--tau", _number(self.tau), "--method", self.method, "--measure", self.measure,
                 "--max-concavity", _number(self.max_concavity),
                 "--min-bone-length", _number(self.min_bone_length),
-                "--max-influences", str(int(self.max_influences))] + (["--denoise"] if self.denoise else [])
+                "--max-influences", str(int(self.max_influences))] + ([] if self.denoise else ["--no-denoise"])
 
 
 def _number(x):

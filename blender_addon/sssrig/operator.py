@@ -63,7 +63,7 @@ class SSSRIG_OT_auto_rig(bpy.types.Operator):
         name="Maximum Influences", default=4, min=1, max=4,
         description="Most bones that move one vertex")
     denoise: BoolProperty(
-        name="Denoise", default=False,
+        name="Denoise", default=True,
         description="Filter surface noise out before the decomposition (for scans; sharp edges are kept)")
 
     @classmethod
