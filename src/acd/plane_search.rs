@@ -516,7 +516,7 @@ struct Other {
     /// Its sampled vertices with the rim (at least 4 points).
     points: Vec<DVec3>,
     /// The volume of their hull and the depth in it of [`Assessed::across`] (0 without one),
-    /// once computed.
+    /// once computed (so [`Other::hull`] is always given the assessment's `across`).
     hull: OnceLock<(f64, f64)>,
 }
 

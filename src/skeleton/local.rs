@@ -330,8 +330,8 @@ fn slab_centroid(axis: &Axis, t: f64, link: f64, positions: &[DVec3]) -> Option<
 /// most [`MAX_SPLIT`]), three points in each. Three points a triangle integrate a squared distance
 /// exactly but not a distance, so with one triangle each the sum PA minimises changed with the way
 /// a flat facet (a cut's cap) happened to be triangulated, which rounding decides: on the stick
-/// figure, turned and scaled copies had joints up to 1.2e-3 of the diagonal apart; split, under
-/// 2e-5 (`tests/sss.rs`, rigid motion).
+/// figure, five turned copies had joints up to 1.2e-3 of the diagonal from where the original's
+/// moved; split, under 2e-5 (`tests/sss.rs` checks three motions to 1e-4).
 fn surface_samples(verts: &[DVec3], tris: &[[u32; 3]]) -> (Vec<DVec3>, Vec<f64>) {
     let size = Aabb::around(verts.iter().copied()).map_or(0.0, |b| b.diagonal());
     let spacing = SAMPLE_SPACING * size;
