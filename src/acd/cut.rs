@@ -194,11 +194,7 @@ impl<'a> Work<'a> {
             .chunks_exact(3)
             .map(|t| signed_area(&[two_d(t[0]), two_d(t[1]), two_d(t[2])]).abs())
             .sum();
-        // Covering less than the region leaves a hole. Covering a little more is a fold: a ring that
-        // crosses itself by a hair, where a noisy surface folds over itself, has no cap without one.
-        let (short, over) = (area - covered, covered - area);
-        let hair = 1e-6 * area.max(f64::MIN_POSITIVE) + 1e-12;
-        if tris.is_empty() || short > hair || over > hair + MAX_FOLD * area {
+        if tris.is_empty() || !covers(covered, area) {
             return Err(Error::InvalidInput(format!(
                 "capping covered {covered:e} of a region of area {area:e}"
             )));
@@ -258,6 +254,14 @@ impl<'a> Work<'a> {
         }
         pieces
     }
+}
+
+/// Whether cap triangles of total (unsigned) area `covered` cap a region of area `area`. Covering
+/// less leaves a hole. Covering a little more is a fold: a ring that crosses itself by a hair, where
+/// a noisy surface folds over itself, has no cap without one (up to [`MAX_FOLD`]).
+fn covers(covered: f64, area: f64) -> bool {
+    let hair = 1e-6 * area.max(f64::MIN_POSITIVE) + 1e-12;
+    area - covered <= hair && covered - area <= hair + MAX_FOLD * area
 }
 
 /// Puts back into the cap the ring points left out of its triangulation. Earcut drops a point that
@@ -335,6 +339,17 @@ mod tests {
     use crate::acd::component::tests::box_component;
     use crate::acd::component::SURFACE;
     use crate::acd::section::Plane;
+
+    #[test]
+    fn a_cap_may_fold_by_a_hair_but_not_leave_a_hole() {
+        let area = 0.0214;
+        assert!(covers(area, area));
+        assert!(covers(area * (1.0 + 1e-9), area));
+        // The noisy stick figure's left arm: 0.2% more than its region.
+        assert!(covers(0.021418, 0.021373));
+        assert!(!covers(area * 1.02, area), "a fold of 2%");
+        assert!(!covers(area * 0.999, area), "a hole of 0.1%");
+    }
 
     #[test]
     fn a_cut_whose_rim_has_collinear_points_is_capped_closed() {
