@@ -234,7 +234,7 @@ impl Row {
 fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
     let model = Model::load(&m.file)?;
     let original = skeleton(&model.mesh)?;
-    let unfiltered = skeleton_with(&model.mesh, None)?;
+    let unfiltered = skeleton_with(&model.mesh, false)?;
     // The posed copies are made from the artist's file when there is one, and compared with the
     // skeleton of that file in its bind pose (the same mesh as the unrigged one, to float rounding).
     let (posing, skin, posed_with) = match &m.artist {
@@ -288,8 +288,7 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
             if let (Kind::Pose, Ok(c)) = (copy, &copied) {
                 moves.push(mean_move(&posing.mesh, c) / diagonal);
             }
-            let filter = (copy != Kind::NoiseUnfiltered).then(Default::default);
-            match copied.and_then(|c| skeleton_with(&c, filter)) {
+            match copied.and_then(|c| skeleton_with(&c, copy != Kind::NoiseUnfiltered)) {
                 Ok(s) => {
                     let d = distances(base, &s);
                     row.d.push((d.d_o, d.d_o2));
@@ -312,18 +311,16 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
 
 /// SSS's skeleton of `mesh` with the default options (as `sssrig skeleton` makes it).
 fn skeleton(mesh: &Mesh) -> sssrig::Result<Skeleton> {
-    skeleton_with(mesh, Some(Default::default()))
+    skeleton_with(mesh, true)
 }
 
-/// The same with the surface filter `denoise` (`None`: `sssrig skeleton --no-denoise`).
-fn skeleton_with(
-    mesh: &Mesh,
-    denoise: Option<sssrig::mesh::denoise::DenoiseOptions>,
-) -> sssrig::Result<Skeleton> {
-    let opts = sssrig::solid::SolidOptions {
-        denoise,
-        ..Default::default()
-    };
+/// The same, with the surface filter as the defaults have it if `filtered`, else off
+/// (`sssrig skeleton --no-denoise`).
+fn skeleton_with(mesh: &Mesh, filtered: bool) -> sssrig::Result<Skeleton> {
+    let mut opts = sssrig::solid::SolidOptions::default();
+    if !filtered {
+        opts.denoise = None;
+    }
     let solid = sssrig::solid::solid(mesh, &opts)?;
     let decomposition = solid.decomposition(mesh.size())?;
     let result = sssrig::sss::sss(decomposition, &Default::default())?;

@@ -621,8 +621,9 @@ fn assess(
             None => groups.push((l, vec![c.positions[v as usize]])),
         }
     }
-    // Each region's rim, with the pieces it bounds (for one region, every piece: both sides).
-    let rims: Vec<(Vec<DVec3>, Vec<u32>)> = regions
+    // Each region's rim, with the pieces it bounds; one region's rim bounds every piece (both
+    // sides), so its pieces are not looked up.
+    let rims: Vec<(Vec<DVec3>, Option<Vec<u32>>)> = regions
         .iter()
         .map(|&r| {
             let points = section.regions[r]
@@ -633,14 +634,17 @@ fn assess(
                 .clone()
                 .map(|&p| section.points[p as usize])
                 .collect();
-            let mut sides: Vec<u32> = points
-                .flat_map(|&p| {
-                    let e = &search.edges.edges[section.point_edge[p as usize] as usize];
-                    [labels[e.a as usize], labels[e.b as usize]]
-                })
-                .collect();
-            sides.sort_unstable();
-            sides.dedup();
+            let sides = (regions.len() > 1).then(|| {
+                let mut sides: Vec<u32> = points
+                    .flat_map(|&p| {
+                        let e = &search.edges.edges[section.point_edge[p as usize] as usize];
+                        [labels[e.a as usize], labels[e.b as usize]]
+                    })
+                    .collect();
+                sides.sort_unstable();
+                sides.dedup();
+                sides
+            });
             (rim, sides)
         })
         .collect();
@@ -652,7 +656,7 @@ fn assess(
         // The knot is the last sampled point of its group, before the rims.
         let probe = pts.len() - 1;
         for (rim, sides) in &rims {
-            if regions.len() == 1 || sides.contains(&label) {
+            if sides.as_ref().is_none_or(|s| s.contains(&label)) {
                 pts.extend_from_slice(rim);
             }
         }

@@ -221,8 +221,10 @@ impl Decomposition {
         let mut ids = Vec::with_capacity(pieces.len());
         for (mut piece, facts) in pieces {
             for t in piece.tags.iter_mut() {
-                if let Some(k) = (0..regions).find(|&k| *t == planned(k)) {
-                    *t = first + k as u32;
+                // planned(k) = PLANNED - k; SURFACE and opening ids give no k below `regions`.
+                match PLANNED.checked_sub(*t) {
+                    Some(k) if (k as usize) < regions => *t = first + k,
+                    _ => {}
                 }
             }
             ids.push(self.push_measured(piece, facts, Some(i))?);
