@@ -207,7 +207,7 @@ fn opening(cut: u32, components: [usize; 2], tris: &[[DVec3; 3]], normal: DVec3)
         sum += (*a + *b + *c) * (w / 3.0);
     }
     let centroid = if area > 0.0 {
-        sum / area
+        on_the_polygon(sum / area, tris, normal)
     } else {
         tris.iter().map(|t| t[0]).sum::<DVec3>() / tris.len().max(1) as f64
     };
@@ -221,6 +221,29 @@ fn opening(cut: u32, components: [usize; 2], tris: &[[DVec3; 3]], normal: DVec3)
     }
 }
 
+/// `centroid` if it lies on the polygon of `tris` (seen along `normal`); otherwise, for a polygon
+/// that bends round it (a crescent, or two lobes joined by a neck), the centroid of the polygon's
+/// triangle nearest to it. The skeleton joins parts there, so it must be inside the solid, and the
+/// polygon's boundary is on the solid's surface.
+fn on_the_polygon(centroid: DVec3, tris: &[[DVec3; 3]], normal: DVec3) -> DVec3 {
+    let u = normal.any_orthonormal_vector();
+    let v = normal.cross(u);
+    let flat = |p: DVec3| DVec2::new(u.dot(p), v.dot(p));
+    let q = flat(centroid);
+    if tris.iter().any(|t| in_triangle(q, t.map(flat))) {
+        return centroid;
+    }
+    let middle = |t: &[DVec3; 3]| (t[0] + t[1] + t[2]) / 3.0;
+    tris.iter()
+        .map(middle)
+        .min_by(|a, b| {
+            (flat(*a) - q)
+                .length_squared()
+                .total_cmp(&(flat(*b) - q).length_squared())
+        })
+        .unwrap_or(centroid)
+}
+
 /// The boundary loops of a set of triangles, as positions.
 fn boundary(tris: &[[DVec3; 3]]) -> Vec<Vec<DVec3>> {
     let flat: Vec<DVec3> = tris.iter().flatten().copied().collect();
@@ -232,4 +255,41 @@ fn boundary(tris: &[[DVec3; 3]]) -> Vec<Vec<DVec3>> {
         .into_iter()
         .map(|l| l.into_iter().map(|v| points[v as usize]).collect())
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The two triangles of the square [x0, x1] × [y0, y1] at z = 0.
+    fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> [[DVec3; 3]; 2] {
+        let p = |x, y| DVec3::new(x, y, 0.0);
+        [
+            [p(x0, y0), p(x1, y0), p(x1, y1)],
+            [p(x0, y0), p(x1, y1), p(x0, y1)],
+        ]
+    }
+
+    #[test]
+    fn an_opening_is_joined_at_its_centroid_or_on_it_when_it_bends_round_that() {
+        let square_cap: Vec<[DVec3; 3]> = square(0.0, 0.0, 2.0, 1.0).to_vec();
+        let o = opening(0, [0, 1], &square_cap, DVec3::Z);
+        assert!((o.centroid - DVec3::new(1.0, 0.5, 0.0)).length() < 1e-12);
+        assert!((o.area - 2.0).abs() < 1e-12);
+
+        // A U: its area centroid (1.5, 9.5/7) is in the notch between the arms.
+        let u_cap: Vec<[DVec3; 3]> = [
+            square(0.0, 0.0, 1.0, 3.0),
+            square(1.0, 0.0, 2.0, 1.0),
+            square(2.0, 0.0, 3.0, 3.0),
+        ]
+        .concat();
+        let o = opening(0, [0, 1], &u_cap, DVec3::Z);
+        let flat = |p: DVec3| DVec2::new(p.x, p.y);
+        assert!(u_cap
+            .iter()
+            .any(|t| in_triangle(flat(o.centroid), t.map(flat))));
+        assert!(o.centroid.y < 1.0, "{}", o.centroid);
+        assert!((o.area - 7.0).abs() < 1e-12);
+    }
 }

@@ -15,6 +15,13 @@
 //! three neighbours — and turns no surviving triangle by more than about 70° or into a sliver.
 //! Collapses are taken cheapest first (a binary heap, stale entries skipped by per-vertex
 //! versions), so the result is deterministic and the work is O(n log n).
+//!
+//! A large mesh is simplified in slabs first, in parallel: runs of vertex indices (slabs of space
+//! for the proxy, whose iso-surface numbers its vertices plane by plane), each taking only the
+//! collapses whose two vertices have all their triangles inside it. Every such collapse is one the
+//! whole mesh allows, as its rings are whole there. The whole mesh then takes what is left, the
+//! seams between the slabs mostly. The slabs depend on the mesh alone, so the result does not
+//! depend on the number of threads.
 
 use super::Mesh;
 use crate::error::Result;
@@ -90,30 +97,88 @@ pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
     if max_error.is_nan() || max_error <= 0.0 {
         return Ok(mesh.clone());
     }
-    let mut s = State::new(mesh);
     let limit = max_error * max_error;
-    // Collapses dearer than the limit are never taken, and the cheaper ones all come first, so
-    // they are not queued at all.
-    let first: Vec<Entry> = s
-        .edges()
-        .par_iter()
-        .filter_map(|&(a, b)| s.entry(a, b, limit))
-        .collect();
-    let mut queue = Queue::new(first);
-    let mut around = Vec::new();
-    while let Some(Reverse((_, a, b, _, _))) = queue.pop(|e| s.fresh(e)) {
-        let p = s.target(a, b).0;
-        if s.can_collapse(a, b, p) {
-            s.collapse(a, b, p);
-            s.neighbours(a, &mut around);
-            for &w in &around {
-                if let Some(e) = s.entry(a, w, limit) {
-                    queue.push(e);
-                }
-            }
+    let (positions, triangles) = (mesh.positions(), mesh.triangles());
+    let quadrics = vertex_quadrics(positions, triangles);
+    let slabs = slabs(positions.len(), triangles.len());
+    if slabs.len() == 1 {
+        let mut s = State::new(positions.to_vec(), triangles.to_vec(), quadrics, None);
+        s.collapse_all(limit);
+        return s.finish();
+    }
+    // Each slab's inside first, the slabs in parallel; then the whole mesh, where only the seams
+    // between slabs (and collapses a slab's border kept from being taken) are left to do.
+    let slab_of = |v: u32| slabs.partition_point(|r| r.end <= v);
+    let mut own = vec![Vec::new(); slabs.len()];
+    let mut seams = Vec::new();
+    let mut locked = vec![false; positions.len()];
+    for t in triangles {
+        let k = slab_of(t[0]);
+        if t.iter().all(|&v| slabs[k].contains(&v)) {
+            own[k].push(t.map(|v| v - slabs[k].start));
+        } else {
+            seams.push(*t);
+            t.iter().for_each(|&v| locked[v as usize] = true);
         }
     }
+    let insides: Vec<State> = slabs
+        .par_iter()
+        .zip(own)
+        .map(|(r, own)| {
+            let r = r.start as usize..r.end as usize;
+            let mut s = State::new(
+                positions[r.clone()].to_vec(),
+                own,
+                quadrics[r.clone()].to_vec(),
+                Some(locked[r].to_vec()),
+            );
+            s.collapse_all(limit);
+            s
+        })
+        .collect();
+    let mut positions = Vec::with_capacity(positions.len());
+    let mut quadrics = Vec::with_capacity(positions.capacity());
+    let mut triangles = seams;
+    for (s, r) in insides.into_iter().zip(&slabs) {
+        let live = s.live_triangles();
+        triangles.extend(live.map(|t| t.map(|v| v + r.start)));
+        positions.extend(s.positions);
+        quadrics.extend(s.quadric);
+    }
+    let mut s = State::new(positions, triangles, quadrics, None);
+    s.collapse_all(limit);
     s.finish()
+}
+
+/// The vertices in at least this many triangles' worth of a mesh are simplified as one slab.
+const SLAB_TRIANGLES: usize = 4096;
+
+/// The most slabs a mesh is cut into: enough for a few cores, few enough that the seams between
+/// them stay a small share of the work.
+const MAX_SLABS: usize = 8;
+
+/// The vertex index ranges simplified apart: equal runs of vertex indices, so for a mesh built
+/// along a lattice (the proxy's iso-surface numbers its vertices plane by plane) slabs of space.
+/// They depend only on the mesh, never on the number of threads, so the result does not either.
+fn slabs(vertices: usize, triangles: usize) -> Vec<std::ops::Range<u32>> {
+    let k = (triangles / SLAB_TRIANGLES).clamp(1, MAX_SLABS);
+    (0..k)
+        .map(|i| (vertices * i / k) as u32..(vertices * (i + 1) / k) as u32)
+        .collect()
+}
+
+/// Each vertex's quadric: one unit-weight plane per triangle around it, summed in triangle order.
+fn vertex_quadrics(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<Quadric> {
+    let mut quadric = vec![Quadric::default(); positions.len()];
+    for tri in triangles {
+        let [a, b, c] = tri.map(|v| positions[v as usize]);
+        let normal = (b - a).cross(c - a).normalize_or_zero();
+        let q = Quadric::plane(normal, -normal.dot(a));
+        for &v in tri {
+            quadric[v as usize] = quadric[v as usize].add(&q);
+        }
+    }
+    quadric
 }
 
 /// The queued collapses, cheapest first: a binary heap of those up to a cost bound, and the dearer
@@ -262,6 +327,8 @@ struct State {
     /// Scratch for the triangles moved by a collapse.
     moved: Vec<u32>,
     quadric: Vec<Quadric>,
+    /// Vertices whose edges stay (those on a seam between slabs), if any.
+    locked: Option<Vec<bool>>,
     version: Vec<u32>,
     /// Scratch marks for the link condition, and the last stamp used.
     mark: Vec<u32>,
@@ -271,23 +338,23 @@ struct State {
 type Entry = Reverse<(u64, u32, u32, u32, u32)>;
 
 impl State {
-    fn new(mesh: &Mesh) -> State {
-        let positions = mesh.positions().to_vec();
-        let triangles = mesh.triangles().to_vec();
+    /// The state of the mesh of `triangles` over `positions`, whose vertices carry `quadric`;
+    /// edges at a vertex marked in `locked` are never collapsed.
+    fn new(
+        positions: Vec<DVec3>,
+        triangles: Vec<[u32; 3]>,
+        quadric: Vec<Quadric>,
+        locked: Option<Vec<bool>>,
+    ) -> State {
         let n = positions.len();
         let mut count = vec![0u32; n];
         for &v in triangles.iter().flatten() {
             count[v as usize] += 1;
         }
         let mut around = Rings::with_room(&count);
-        let mut quadric = vec![Quadric::default(); n];
         for (t, tri) in triangles.iter().enumerate() {
-            let [a, b, c] = tri.map(|v| positions[v as usize]);
-            let normal = (b - a).cross(c - a).normalize_or_zero();
-            let q = Quadric::plane(normal, -normal.dot(a));
             for &v in tri {
                 around.push(v, t as u32);
-                quadric[v as usize] = quadric[v as usize].add(&q);
             }
         }
         State {
@@ -297,9 +364,36 @@ impl State {
             around,
             moved: Vec::new(),
             quadric,
+            locked,
             version: vec![0; n],
             mark: vec![0; n],
             stamp: 0,
+        }
+    }
+
+    /// Takes every collapse cheaper than `limit` that [`State::can_collapse`] allows, cheapest
+    /// first.
+    fn collapse_all(&mut self, limit: f64) {
+        // Collapses dearer than the limit are never taken, and the cheaper ones all come first,
+        // so they are not queued at all.
+        let first: Vec<Entry> = self
+            .edges()
+            .par_iter()
+            .filter_map(|&(a, b)| self.entry(a, b, limit))
+            .collect();
+        let mut queue = Queue::new(first);
+        let mut around = Vec::new();
+        while let Some(Reverse((_, a, b, _, _))) = queue.pop(|e| self.fresh(e)) {
+            let p = self.target(a, b).0;
+            if self.can_collapse(a, b, p) {
+                self.collapse(a, b, p);
+                self.neighbours(a, &mut around);
+                for &w in &around {
+                    if let Some(e) = self.entry(a, w, limit) {
+                        queue.push(e);
+                    }
+                }
+            }
         }
     }
 
@@ -339,6 +433,13 @@ impl State {
     /// The queue entry of the collapse of edge a–b, unless its error exceeds `limit`.
     fn entry(&self, a: u32, b: u32, limit: f64) -> Option<Entry> {
         let (a, b) = (a.min(b), a.max(b));
+        if self
+            .locked
+            .as_ref()
+            .is_some_and(|l| l[a as usize] || l[b as usize])
+        {
+            return None;
+        }
         let cost = self.target(a, b).1;
         (cost <= limit).then(|| {
             Reverse((
@@ -443,13 +544,16 @@ impl State {
         self.version[b as usize] += 1;
     }
 
+    /// The triangles not collapsed away.
+    fn live_triangles(&self) -> impl Iterator<Item = [u32; 3]> + '_ {
+        self.triangles
+            .iter()
+            .zip(&self.alive)
+            .filter_map(|(&t, &alive)| alive.then_some(t))
+    }
+
     fn finish(self) -> Result<Mesh> {
-        let kept = self
-            .triangles
-            .into_iter()
-            .zip(self.alive)
-            .filter_map(|(t, alive)| alive.then_some(t))
-            .collect();
+        let kept = self.live_triangles().collect();
         Mesh::new(self.positions, kept)
     }
 }
@@ -500,16 +604,25 @@ mod tests {
 
     #[test]
     fn a_sphere_keeps_its_shape_within_the_error() {
-        let sphere = shapes::icosphere(1.0, 4).unwrap();
-        let err = 0.01;
-        let d = decimate(&sphere, err).unwrap();
-        facts_ok(&d);
-        assert!(d.triangles().len() < sphere.triangles().len());
-        for p in d.positions() {
-            let r = p.length();
-            assert!((r - 1.0).abs() < 2.0 * err, "radius {r}");
+        // 5,120 triangles are simplified whole; 81,920 in eight slabs, which interleave (the
+        // icosphere numbers its vertices edge by edge, not by place).
+        for subdivisions in [4, 6] {
+            let sphere = shapes::icosphere(1.0, subdivisions).unwrap();
+            let err = 0.01;
+            let d = decimate(&sphere, err).unwrap();
+            facts_ok(&d);
+            assert!(
+                d.triangles().len() * 2 < sphere.triangles().len(),
+                "{} of {}",
+                d.triangles().len(),
+                sphere.triangles().len()
+            );
+            for p in d.positions() {
+                let r = p.length();
+                assert!((r - 1.0).abs() < 2.0 * err, "radius {r}");
+            }
+            assert_eq!(d.facts().genus, Some(0));
         }
-        assert_eq!(d.facts().genus, Some(0));
     }
 
     #[test]
@@ -541,6 +654,35 @@ mod tests {
         let rest: Vec<Entry> = std::iter::from_fn(|| queue.pop(fresh)).collect();
         let expected: Vec<Entry> = std::iter::from_fn(|| heap.pop()).filter(fresh).collect();
         assert_eq!(rest, expected);
+    }
+
+    #[test]
+    fn a_mesh_simplified_in_slabs_stays_closed_within_the_error_whatever_the_threads() {
+        // 32,768 triangles: eight slabs along the ring, so seams cut it in eight places.
+        let (major, minor, err) = (1.0, 0.3, 0.01);
+        let torus = shapes::torus(major, minor, 256, 64).unwrap();
+        assert_eq!(
+            slabs(torus.positions().len(), torus.triangles().len()).len(),
+            8
+        );
+        let on = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| decimate(&torus, err).unwrap())
+        };
+        let (one, two) = (on(1), on(2));
+        assert_eq!(one.triangles(), two.triangles());
+        assert_eq!(one.positions(), two.positions());
+        facts_ok(&one);
+        assert_eq!(one.facts().genus, Some(1));
+        assert!(one.triangles().len() * 4 < torus.triangles().len());
+        for p in one.positions() {
+            let ring = DVec3::new(p.x, 0.0, p.z).normalize() * major;
+            let r = (*p - ring).length();
+            assert!((r - minor).abs() < 2.0 * err, "tube radius {r}");
+        }
     }
 
     #[test]
