@@ -66,6 +66,23 @@ fn the_torus_gets_a_cycle() {
 }
 
 #[test]
+fn a_character_keeps_a_cycle_per_handle() {
+    // The BCN character's proxy joins each hand to its hip: genus 2. Its first cut opens one ring
+    // through the hip, and later cuts split that cap; the cycle must stay at the hip (where the
+    // leg hangs from the pelvis), not be given up for the hand's touch.
+    let model = sssrig::Model::load(&sample("bcn_epileptic")).unwrap();
+    let s = solid(&model.mesh, &Default::default()).unwrap();
+    let genus: u32 = s.shells.iter().map(|c| c.genus()).sum();
+    assert_eq!(genus, 2);
+    let r = sss(
+        s.decomposition(model.mesh.size()).unwrap(),
+        &SssOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(r.skeleton().cycles(), genus as usize);
+}
+
+#[test]
 fn noise_does_not_change_the_topology() {
     // At the defaults the surface filter is on: 0.5% noise would otherwise leave the arms about
     // 70% convex, and they would be cut into link-long pieces (D_O² ≈ 20).

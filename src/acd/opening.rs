@@ -65,7 +65,31 @@ impl Decomposition {
                 }
             }
         }
-        keep_tree_of_shared(parts, whole, shared)
+        keep_tree_of_shared(parts, whole, shared, |cut| self.opened_a_ring(cut))
+    }
+
+    /// Whether cut `cut` opened a ring: one piece it made holds both sides of its cap, so the
+    /// cap closes a cycle of the shape (a handle) and is not a bridge between two pieces.
+    fn opened_a_ring(&self, cut: u32) -> bool {
+        let Some(made) = self
+            .parts
+            .iter()
+            .find(|p| p.cut.as_ref().is_some_and(|c| c.openings.contains(&cut)))
+        else {
+            return false;
+        };
+        let normal = self.opening_planes[cut as usize].normal;
+        made.children.iter().any(|&child| {
+            let c = &self.parts[child].component;
+            let (mut up, mut down) = (false, false);
+            for (t, _) in c.tags.iter().enumerate().filter(|(_, &tag)| tag == cut) {
+                let [a, b, d] = c.triangles[t].map(|v| c.positions[v as usize]);
+                let facing = (b - a).cross(d - a).dot(normal);
+                up |= facing > 0.0;
+                down |= facing < 0.0;
+            }
+            up && down
+        })
     }
 }
 
@@ -114,21 +138,38 @@ pub const SELF_OPENING: f64 = 0.05;
 
 /// Keeps every opening of a cap that was never cut again, and of the pieces of caps that were cut
 /// again (a later cut through an earlier cap leaves both new parts touching the old neighbour) only
-/// those that join parts not yet joined, largest first. A ring of parts around a handle is joined by
-/// whole caps, so its cycle stays; the triangles a re-cut cap would add are not cycles of the shape.
+/// those that join parts not yet joined, largest first: the triangles a re-cut cap would add are
+/// not cycles of the shape. But the cap of a cut that opened a ring (`opened_a_ring`) does close
+/// one, the handle's: its largest piece is kept as if it were whole, so the handle's cycle stays
+/// where the ring was opened, not wherever else the ring's parts happen to touch.
 fn keep_tree_of_shared(
     parts: &[usize],
-    whole: Vec<Opening>,
+    mut whole: Vec<Opening>,
     mut shared: Vec<Opening>,
+    opened_a_ring: impl Fn(u32) -> bool,
 ) -> Vec<Opening> {
+    shared.sort_by(|a, b| b.area.total_cmp(&a.area));
+    let mut rings = BTreeMap::new();
+    for (i, o) in shared.iter().enumerate() {
+        rings
+            .entry(o.cut)
+            .or_insert_with(|| (i, opened_a_ring(o.cut)));
+    }
+    let mut rest = Vec::with_capacity(shared.len());
+    for (i, o) in shared.into_iter().enumerate() {
+        if rings[&o.cut] == (i, true) {
+            whole.push(o);
+        } else {
+            rest.push(o);
+        }
+    }
     let index = |p: usize| parts.iter().position(|&q| q == p).unwrap_or(0) as u32;
     let mut uf = topology::UnionFind::new(parts.len());
     for o in &whole {
         uf.union(index(o.components[0]), index(o.components[1]));
     }
-    shared.sort_by(|a, b| b.area.total_cmp(&a.area));
     let mut out = whole;
-    for o in shared {
+    for o in rest {
         let (a, b) = (index(o.components[0]), index(o.components[1]));
         if uf.find(a) != uf.find(b) {
             uf.union(a, b);
