@@ -136,8 +136,8 @@ pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
             s
         })
         .collect();
-    let mut positions = Vec::with_capacity(positions.len());
-    let mut quadrics = Vec::with_capacity(positions.capacity());
+    let n = positions.len();
+    let (mut positions, mut quadrics) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let mut triangles = seams;
     for (s, r) in insides.into_iter().zip(&slabs) {
         let live = s.live_triangles();
@@ -150,7 +150,8 @@ pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
     s.finish()
 }
 
-/// The vertices in at least this many triangles' worth of a mesh are simplified as one slab.
+/// A mesh is cut into one slab per this many of its triangles (at most [`MAX_SLABS`]); a smaller
+/// one is simplified whole, as one slab.
 const SLAB_TRIANGLES: usize = 4096;
 
 /// The most slabs a mesh is cut into: enough for a few cores, few enough that the seams between
