@@ -3,7 +3,7 @@
 //! joint tree is one tree with +Y toward the child; posing one joint by 45° (linear blend skinning
 //! computed here) moves its limb and leaves the other limbs where they were; every rigged sample
 //! passes the Khronos validator, as .glb and as .gltf, with the demo clip too; the same input gives
-//! the same bytes.
+//! the same bytes, on any number of threads.
 
 mod common;
 
@@ -273,22 +273,36 @@ fn gltf_output_demo_clip_and_report_are_valid() {
 }
 
 #[test]
-fn the_same_input_gives_the_same_bytes() {
+fn the_same_input_gives_the_same_bytes_whatever_the_threads() {
+    // The bison's proxy is simplified in slabs in parallel and its cuts planned in parallel: the
+    // output must not depend on how many threads did the work.
     let dir = common::tempdir();
     let input = sample("wuson.glb");
-    let outs: Vec<Vec<u8>> = ["a.glb", "b.glb"]
+    let outs: Vec<Vec<u8>> = [None, Some("1"), Some("3")]
         .iter()
-        .map(|f| {
-            let p = dir.path().join(f);
-            run_ok(&[
+        .enumerate()
+        .map(|(k, threads)| {
+            let p = dir.path().join(format!("{k}.glb"));
+            let mut run = std::process::Command::new(env!("CARGO_BIN_EXE_sssrig"));
+            run.args([
                 "rig",
                 input.to_str().unwrap(),
                 "-o",
                 p.to_str().unwrap(),
                 "-q",
             ]);
+            if let Some(n) = threads {
+                run.env("RAYON_NUM_THREADS", n);
+            }
+            let out = run.output().expect("the sssrig binary runs");
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
             std::fs::read(p).unwrap()
         })
         .collect();
-    assert!(outs[0] == outs[1], "two runs differ");
+    assert!(outs[0] == outs[1], "all threads and one differ");
+    assert!(outs[0] == outs[2], "all threads and three differ");
 }
