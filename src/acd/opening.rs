@@ -78,33 +78,16 @@ impl Decomposition {
         else {
             return false;
         };
-        let normal = self.opening_planes[cut as usize].normal;
         made.children.iter().any(|&child| {
-            let c = &self.parts[child].component;
-            let (mut up, mut down) = (false, false);
-            for (t, _) in c.tags.iter().enumerate().filter(|(_, &tag)| tag == cut) {
-                let [a, b, d] = c.triangles[t].map(|v| c.positions[v as usize]);
-                let facing = (b - a).cross(d - a).dot(normal);
-                up |= facing > 0.0;
-                down |= facing < 0.0;
-            }
-            up && down
+            self.cap_sides(child)
+                .get(&cut)
+                .is_some_and(|s| s.0 > 0.0 && s.1 > 0.0)
         })
     }
-}
 
-impl Decomposition {
-    /// Whether part `p` holds both sides of one of its caps, and that cap is a real cross-section
-    /// of the part (area at least [`SELF_OPENING`] × vol^⅔): an opened ring still wrapped around its
-    /// cut, whose skeleton cannot show the ring's cycle yet. A cut through a thin bridge (an arm
-    /// touching the hip) leaves a small cap and does not count.
-    pub fn has_self_opening(&self, p: usize) -> bool {
-        self.self_opening(p).is_some()
-    }
-
-    /// The self-opening of part `p` ([`Decomposition::has_self_opening`]) as a vertex on each of
-    /// its two sides.
-    pub fn self_opening(&self, p: usize) -> Option<(u32, u32)> {
+    /// Per cap of part `p` (by cut): the area of its triangles facing along the cut plane's normal
+    /// and against it, and a vertex of each side.
+    fn cap_sides(&self, p: usize) -> BTreeMap<u32, (f64, f64, u32, u32)> {
         let c = &self.parts[p].component;
         let mut sides: BTreeMap<u32, (f64, f64, u32, u32)> = BTreeMap::new();
         for (t, &tag) in c.tags.iter().enumerate() {
@@ -123,8 +106,24 @@ impl Decomposition {
                 e.3 = c.triangles[t][0];
             }
         }
-        let least = SELF_OPENING * self.parts[p].measure.volume.max(0.0).powf(2.0 / 3.0);
         sides
+    }
+}
+
+impl Decomposition {
+    /// Whether part `p` holds both sides of one of its caps, and that cap is a real cross-section
+    /// of the part (area at least [`SELF_OPENING`] × vol^⅔): an opened ring still wrapped around its
+    /// cut, whose skeleton cannot show the ring's cycle yet. A cut through a thin bridge (an arm
+    /// touching the hip) leaves a small cap and does not count.
+    pub fn has_self_opening(&self, p: usize) -> bool {
+        self.self_opening(p).is_some()
+    }
+
+    /// The self-opening of part `p` ([`Decomposition::has_self_opening`]) as a vertex on each of
+    /// its two sides.
+    pub fn self_opening(&self, p: usize) -> Option<(u32, u32)> {
+        let least = SELF_OPENING * self.parts[p].measure.volume.max(0.0).powf(2.0 / 3.0);
+        self.cap_sides(p)
             .values()
             .filter(|e| e.0.min(e.1) >= least)
             .max_by(|x, y| x.0.min(x.1).total_cmp(&y.0.min(y.1)))
@@ -149,20 +148,12 @@ fn keep_tree_of_shared(
     opened_a_ring: impl Fn(u32) -> bool,
 ) -> Vec<Opening> {
     shared.sort_by(|a, b| b.area.total_cmp(&a.area));
-    let mut rings = BTreeMap::new();
-    for (i, o) in shared.iter().enumerate() {
-        rings
-            .entry(o.cut)
-            .or_insert_with(|| (i, opened_a_ring(o.cut)));
-    }
-    let mut rest = Vec::with_capacity(shared.len());
-    for (i, o) in shared.into_iter().enumerate() {
-        if rings[&o.cut] == (i, true) {
-            whole.push(o);
-        } else {
-            rest.push(o);
-        }
-    }
+    // Largest first, so the first piece seen of each cap is its largest.
+    let mut seen = std::collections::BTreeSet::new();
+    let (rings, rest): (Vec<Opening>, Vec<Opening>) = shared
+        .into_iter()
+        .partition(|o| seen.insert(o.cut) && opened_a_ring(o.cut));
+    whole.extend(rings);
     let index = |p: usize| parts.iter().position(|&q| q == p).unwrap_or(0) as u32;
     let mut uf = topology::UnionFind::new(parts.len());
     for o in &whole {
@@ -216,9 +207,7 @@ fn overlaps(a: &CapPiece, pos: &[&CapPiece], normal: DVec3) -> Vec<(usize, Vec<[
     if let [b] = pos {
         return vec![(b.part, a.triangles.clone())];
     }
-    let u = normal.any_orthonormal_vector();
-    let v = normal.cross(u);
-    let flat = |p: DVec3| DVec2::new(u.dot(p), v.dot(p));
+    let flat = in_plane(normal);
     let mut found: BTreeMap<usize, Vec<[DVec3; 3]>> = BTreeMap::new();
     for t in &a.triangles {
         let q = flat((t[0] + t[1] + t[2]) / 3.0);
@@ -230,6 +219,13 @@ fn overlaps(a: &CapPiece, pos: &[&CapPiece], normal: DVec3) -> Vec<(usize, Vec<[
         }
     }
     found.into_iter().collect()
+}
+
+/// Coordinates in a plane with unit normal `normal` (an orthonormal basis of it).
+fn in_plane(normal: DVec3) -> impl Fn(DVec3) -> DVec2 + Copy {
+    let u = normal.any_orthonormal_vector();
+    let v = normal.cross(u);
+    move |p| DVec2::new(u.dot(p), v.dot(p))
 }
 
 fn in_triangle(q: DVec2, [a, b, c]: [DVec2; 3]) -> bool {
@@ -267,9 +263,7 @@ fn opening(cut: u32, components: [usize; 2], tris: &[[DVec3; 3]], normal: DVec3)
 /// triangle nearest to it. The skeleton joins parts there, so it must be inside the solid, and the
 /// polygon's boundary is on the solid's surface.
 fn on_the_polygon(centroid: DVec3, tris: &[[DVec3; 3]], normal: DVec3) -> DVec3 {
-    let u = normal.any_orthonormal_vector();
-    let v = normal.cross(u);
-    let flat = |p: DVec3| DVec2::new(u.dot(p), v.dot(p));
+    let flat = in_plane(normal);
     let q = flat(centroid);
     if tris.iter().any(|t| in_triangle(q, t.map(flat))) {
         return centroid;

@@ -101,13 +101,27 @@ pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
     let (positions, triangles) = (mesh.positions(), mesh.triangles());
     let quadrics = vertex_quadrics(positions, triangles);
     let slabs = slabs(positions.len(), triangles.len());
-    if slabs.len() == 1 {
-        let mut s = State::new(positions.to_vec(), triangles.to_vec(), quadrics, None);
-        s.collapse_all(limit);
-        return s.finish();
-    }
-    // Each slab's inside first, the slabs in parallel; then the whole mesh, where only the seams
-    // between slabs (and collapses a slab's border kept from being taken) are left to do.
+    let (positions, triangles, quadrics) = if slabs.len() == 1 {
+        (positions.to_vec(), triangles.to_vec(), quadrics)
+    } else {
+        insides_of_slabs(positions, triangles, &quadrics, &slabs, limit)
+    };
+    // The whole mesh: after the slabs, only their seams (and collapses a slab's border kept from
+    // being taken) are left to do.
+    let mut s = State::new(positions, triangles, quadrics, None);
+    s.collapse_all(limit);
+    s.finish()
+}
+
+/// Each slab's inside simplified, the slabs in parallel: the mesh after it, with its vertices'
+/// quadrics. Vertices of triangles that cross from one slab to another are locked.
+fn insides_of_slabs(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    quadrics: &[Quadric],
+    slabs: &[std::ops::Range<u32>],
+    limit: f64,
+) -> (Vec<DVec3>, Vec<[u32; 3]>, Vec<Quadric>) {
     let slab_of = |v: u32| slabs.partition_point(|r| r.end <= v);
     let mut own = vec![Vec::new(); slabs.len()];
     let mut seams = Vec::new();
@@ -139,15 +153,13 @@ pub fn decimate(mesh: &Mesh, max_error: f64) -> Result<Mesh> {
     let n = positions.len();
     let (mut positions, mut quadrics) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let mut triangles = seams;
-    for (s, r) in insides.into_iter().zip(&slabs) {
+    for (s, r) in insides.into_iter().zip(slabs) {
         let live = s.live_triangles();
         triangles.extend(live.map(|t| t.map(|v| v + r.start)));
         positions.extend(s.positions);
         quadrics.extend(s.quadric);
     }
-    let mut s = State::new(positions, triangles, quadrics, None);
-    s.collapse_all(limit);
-    s.finish()
+    (positions, triangles, quadrics)
 }
 
 /// A mesh is cut into one slab per this many of its triangles (at most [`MAX_SLABS`]); a smaller
