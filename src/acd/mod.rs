@@ -10,6 +10,7 @@ pub use component::Component;
 pub use section::{Plane, Section};
 pub mod measure;
 pub mod opening;
+mod pieces;
 pub mod plane_search;
 pub mod tree;
 

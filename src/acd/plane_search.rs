@@ -17,10 +17,11 @@
 
 use super::component::Component;
 use super::measure::probe_concavity;
+use super::pieces::{virtual_pieces, Handles, Links};
 use super::section::{Plane, Section};
 use crate::hull::convex_hull_estimate;
 use crate::mesh::pca::principal_axes;
-use crate::mesh::topology::{Edges, UnionFind};
+use crate::mesh::topology::Edges;
 use glam::DVec3;
 use rayon::prelude::*;
 use std::sync::{Arc, OnceLock};
@@ -78,10 +79,15 @@ pub const TRIED: usize = 8;
 /// are different cuts). The other normals point away from the component's centroid, so that a
 /// direction's sign does not matter and a rotated component is cut the same way. Planes are kept
 /// in order of their cross-section area through the knot, then of their distance from it.
-pub struct Planes<'s, 'a> {
-    search: &'s Search<'a>,
+pub struct Planes<'a> {
+    search: Search<'a>,
+    /// The planes laid (those whose cross-section could be found), with their cross-sections, in
+    /// the order laid, and whether each was laid through the knot.
+    laid: Vec<(Arc<Section>, bool)>,
     /// The component's edges around each vertex, if its edges connect all its vertices.
     links: Option<Links>,
+    /// For [`Goal::OpenHandle`], the component's handle cycles, with `links`.
+    handles: Option<Handles>,
     sample: Vec<u32>,
     planes: Vec<Examined>,
     /// The area scale of [`by_area_then_nearness`].
@@ -99,16 +105,16 @@ struct Examined {
     assessed: OnceLock<Assessed>,
 }
 
-impl<'s, 'a> Planes<'s, 'a> {
+impl<'a> Planes<'a> {
     /// The planes of `search` (see [`Planes`]) whose cross-section has a region near the knot.
-    pub fn new(search: &'s Search<'a>) -> Planes<'s, 'a> {
+    pub fn new(search: Search<'a>) -> Planes<'a> {
         let Search {
             component: c,
             edges,
             knot: knot_vertex,
             eps,
             ..
-        } = *search;
+        } = search;
         let knot = c.positions[knot_vertex];
         let extent = crate::mesh::pca::oriented_diagonal(&c.positions);
         let centre = c.centroid();
@@ -121,13 +127,38 @@ impl<'s, 'a> Planes<'s, 'a> {
                 planes.push((Plane::through(knot + n * (o * 0.02 * extent), n), false));
             }
         }
-        let reach = SIBLING_REACH * search.concavity;
-        let mut examined: Vec<Examined> = planes
+        let laid = planes
             .par_iter()
-            .flat_map_iter(|&(plane, through)| {
-                let Ok(section) = Section::new(c, edges, plane, eps) else {
-                    return Vec::new();
-                };
+            .filter_map(|&(plane, through)| {
+                let section = Section::new(c, edges, plane, eps).ok()?;
+                Some((Arc::new(section), through))
+            })
+            .collect();
+        let links = Links::new(c.positions.len(), edges).filter(Links::connected);
+        Planes::laid(search, laid, links)
+    }
+
+    /// The same planes for `search`, another goal at the same knot of the same component: their
+    /// cross-sections are not found again.
+    pub fn for_goal(self, search: Search<'a>) -> Planes<'a> {
+        debug_assert!(std::ptr::eq(search.component, self.search.component));
+        debug_assert_eq!(search.knot, self.search.knot);
+        Planes::laid(search, self.laid, self.links)
+    }
+
+    /// The knot the planes were laid at.
+    pub fn knot(&self) -> usize {
+        self.search.knot
+    }
+
+    /// The planes `laid` for `search` (the cuts of each: its region nearest the knot, and for
+    /// [`Goal::Resolve`] also with the one beside it), ordered by area then nearness.
+    fn laid(search: Search<'a>, laid: Vec<(Arc<Section>, bool)>, links: Option<Links>) -> Self {
+        let knot = search.component.positions[search.knot];
+        let reach = SIBLING_REACH * search.concavity;
+        let mut examined: Vec<Examined> = laid
+            .par_iter()
+            .flat_map_iter(|(section, through)| {
                 let near = section.regions_by_nearness(knot);
                 let mut sets: Vec<Vec<usize>> =
                     near.first().map(|r| vec![r.0]).into_iter().collect();
@@ -136,18 +167,17 @@ impl<'s, 'a> Planes<'s, 'a> {
                         sets.push(vec![near[0].0, beside]);
                     }
                 }
-                let section = Arc::new(section);
                 sets.into_iter()
                     .map(|regions| Examined {
-                        section: Arc::clone(&section),
+                        section: Arc::clone(section),
                         area: (regions.iter())
                             .map(|&k| section.regions[k].area)
                             .fold(0.0, f64::max),
                         regions,
-                        through,
+                        through: *through,
                         assessed: OnceLock::new(),
                     })
-                    .collect()
+                    .collect::<Vec<_>>()
             })
             .collect();
         let scale = examined.iter().map(|e| e.area).fold(0.0, f64::max);
@@ -158,13 +188,37 @@ impl<'s, 'a> Planes<'s, 'a> {
                 (b.area, b.section.plane.signed(knot)),
             )
         });
+        let handles = (links.as_ref())
+            .filter(|_| search.goal == Goal::OpenHandle)
+            .map(|l| Handles::new(l, search.edges));
         Planes {
             search,
-            links: Links::new(c.positions.len(), edges).filter(Links::connected),
-            sample: sample_vertices(c.positions.len()),
+            laid,
+            links,
+            handles,
+            sample: sample_vertices(search.component.positions.len()),
             planes: examined,
             scale,
         }
+    }
+
+    /// Whether plane `i` surely leaves two pieces (so cannot open a handle): it cuts one loop,
+    /// which crosses every handle cycle an even number of times ([`Handles::opened_by`]).
+    fn leaves_two(&self, i: usize) -> bool {
+        let (Some(handles), e) = (&self.handles, &self.planes[i]) else {
+            return false;
+        };
+        let (&[region], s) = (&e.regions[..], &e.section) else {
+            return false;
+        };
+        let &[l] = &s.regions[region].loops[..] else {
+            return false;
+        };
+        let crossed: Vec<u32> = s.loops[l]
+            .iter()
+            .map(|&p| s.point_edge[p as usize])
+            .collect();
+        !handles.opened_by(self.search.edges, &crossed)
     }
 
     /// The assessment of plane `i`, made on first use.
@@ -181,7 +235,7 @@ impl<'s, 'a> Planes<'s, 'a> {
                 ),
             };
             assess(
-                self.search,
+                &self.search,
                 &e.section,
                 &e.regions,
                 &labels,
@@ -193,6 +247,9 @@ impl<'s, 'a> Planes<'s, 'a> {
 
     /// Whether plane `i` is a good cut: it leaves no sliver and achieves the goal.
     fn good(&self, i: usize) -> bool {
+        if self.search.goal == Goal::OpenHandle && self.leaves_two(i) {
+            return false;
+        }
         let k = self.assessed(i);
         k.bulk >= MIN_BULK
             && match self.search.goal {
@@ -202,10 +259,14 @@ impl<'s, 'a> Planes<'s, 'a> {
             }
     }
 
-    /// Assesses planes `i` in parallel (those not assessed yet), with the hull of the knot's
-    /// piece where [`Planes::good`] needs it.
+    /// Assesses planes `i` in parallel (those not assessed yet, nor known to leave two pieces
+    /// when a handle is to be opened), with the hull of the knot's piece where [`Planes::good`]
+    /// needs it.
     fn assess_all(&self, i: &[usize]) {
         i.par_iter().for_each(|&i| {
+            if self.search.goal == Goal::OpenHandle && self.leaves_two(i) {
+                return;
+            }
             let k = self.assessed(i);
             if k.bulk >= MIN_BULK && self.search.goal == Goal::Resolve {
                 k.knot();
@@ -467,7 +528,7 @@ fn directions(c: &Component, knot_vertex: usize, extent: f64) -> Vec<DVec3> {
 /// diagonals), as undirected lines. The set maps onto itself when any axis is flipped or two are
 /// swapped, so placed in a component's principal frame it does not depend on the signs or the order
 /// an eigen-solver gives the axes.
-fn cube_directions() -> impl Iterator<Item = DVec3> {
+pub(super) fn cube_directions() -> impl Iterator<Item = DVec3> {
     let axes = [DVec3::X, DVec3::Y, DVec3::Z];
     let edges = [(0, 1), (0, 2), (1, 2)]
         .into_iter()
@@ -710,196 +771,9 @@ fn piece_volumes(c: &Component, labels: &[u32], s: &Section) -> Vec<(u32, f64)> 
     by_label
 }
 
-/// The piece each vertex would fall in if `regions` were cut: vertices join along every edge
-/// except those crossing the regions' loops, and each side's cap of each region joins all the
-/// vertices it touches (by union–find; [`Links::pieces`] finds the same faster for one region where
-/// the edges connect every vertex).
-fn virtual_pieces(c: &Component, edges: &Edges, s: &Section, regions: &[usize]) -> Vec<u32> {
-    // The position in `regions` of the region holding each loop, if chosen.
-    let chosen: Vec<Option<usize>> = (0..s.loops.len())
-        .map(|l| {
-            regions
-                .iter()
-                .position(|&r| s.regions[r].loops.contains(&l))
-        })
-        .collect();
-    let mut uf = UnionFind::new(c.positions.len());
-    // Per chosen region, a vertex of its negative and of its positive side once met.
-    let mut reps: Vec<[Option<u32>; 2]> = vec![[None; 2]; regions.len()];
-    for (i, e) in edges.edges.iter().enumerate() {
-        let p = s.edge_point[i];
-        let Some(k) = (p != u32::MAX)
-            .then(|| chosen[s.point_loop[p as usize] as usize])
-            .flatten()
-        else {
-            uf.union(e.a, e.b);
-            continue;
-        };
-        for v in [e.a, e.b] {
-            let rep = &mut reps[k][usize::from(s.positive[v as usize])];
-            match *rep {
-                Some(r) => uf.union(r, v),
-                None => *rep = Some(v),
-            }
-        }
-    }
-    (0..c.positions.len() as u32).map(|v| uf.find(v)).collect()
-}
-
-/// The edges around each vertex (compressed rows): the other end and the edge's index.
-struct Links {
-    offsets: Vec<u32>,
-    links: Vec<(u32, u32)>,
-}
-
-/// Marks a vertex no search has reached yet.
-const UNSEEN: u32 = u32::MAX;
-
-impl Links {
-    fn new(n: usize, edges: &Edges) -> Option<Links> {
-        let mut offsets = vec![0u32; n + 1];
-        for e in &edges.edges {
-            offsets[e.a as usize + 1] += 1;
-            offsets[e.b as usize + 1] += 1;
-        }
-        for v in 0..n {
-            offsets[v + 1] += offsets[v];
-        }
-        let mut fill = offsets.clone();
-        let mut links = vec![(0, 0); 2 * edges.edges.len()];
-        for (i, e) in edges.edges.iter().enumerate() {
-            for (v, w) in [(e.a, e.b), (e.b, e.a)] {
-                links[fill[v as usize] as usize] = (w, i as u32);
-                fill[v as usize] += 1;
-            }
-        }
-        (n > 0).then_some(Links { offsets, links })
-    }
-
-    fn of(&self, v: u32) -> &[(u32, u32)] {
-        &self.links[self.offsets[v as usize] as usize..self.offsets[v as usize + 1] as usize]
-    }
-
-    /// Whether the edges join every vertex to vertex 0.
-    fn connected(&self) -> bool {
-        let n = self.offsets.len() - 1;
-        let mut seen = vec![false; n];
-        let mut stack = vec![0u32];
-        seen[0] = true;
-        let mut count = 1;
-        while let Some(v) = stack.pop() {
-            for &(w, _) in self.of(v) {
-                if !seen[w as usize] {
-                    seen[w as usize] = true;
-                    count += 1;
-                    stack.push(w);
-                }
-            }
-        }
-        count == n
-    }
-
-    /// The pieces of [`virtual_pieces`] (the same partition, numbered 0 and 1) for a connected
-    /// component. The cut leaves at most two pieces, one holding the vertices by the cut on its
-    /// positive side, the other those on its negative side (a piece without a vertex by the cut
-    /// would have been a component of its own). Both are searched from those vertices at once,
-    /// one vertex at a time each, along edges that do not cross the region's loops, until one
-    /// search ends (that piece is whole, the other is the rest) or they meet (one piece).
-    fn pieces(&self, edges: &Edges, s: &Section, region: usize) -> Vec<u32> {
-        let n = self.offsets.len() - 1;
-        let chosen: Vec<bool> = (0..s.loops.len())
-            .map(|l| s.regions[region].loops.contains(&l))
-            .collect();
-        let cut = |e: u32| {
-            let p = s.edge_point[e as usize];
-            p != u32::MAX && chosen[s.point_loop[p as usize] as usize]
-        };
-        let mut label = vec![UNSEEN; n];
-        let mut queues: [Vec<u32>; 2] = [Vec::new(), Vec::new()];
-        for &l in &s.regions[region].loops {
-            for &p in &s.loops[l] {
-                let e = &edges.edges[s.point_edge[p as usize] as usize];
-                for v in [e.a, e.b] {
-                    let side = usize::from(!s.positive[v as usize]);
-                    if label[v as usize] == UNSEEN {
-                        label[v as usize] = side as u32;
-                        queues[side].push(v);
-                    }
-                }
-            }
-        }
-        let mut next = [0usize; 2];
-        loop {
-            for side in 0..2 {
-                let Some(&v) = queues[side].get(next[side]) else {
-                    let whole = side as u32;
-                    label.iter_mut().for_each(|l| {
-                        if *l != whole {
-                            *l = 1 - whole;
-                        }
-                    });
-                    return label;
-                };
-                next[side] += 1;
-                for &(w, e) in self.of(v) {
-                    if cut(e) {
-                        continue;
-                    }
-                    match label[w as usize] {
-                        UNSEEN => {
-                            label[w as usize] = side as u32;
-                            queues[side].push(w);
-                        }
-                        l if l == side as u32 => {}
-                        _ => return vec![0; n],
-                    }
-                }
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_two_sided_search_finds_the_pieces_union_find_finds() {
-        let meshes = [
-            crate::shapes::torus(1.0, 0.3, 32, 12).unwrap(),
-            crate::shapes::plus_cross(),
-            crate::shapes::stick_figure(),
-        ];
-        for mesh in meshes {
-            let c = Component::from_solid(&mesh).unwrap();
-            let edges = crate::mesh::topology::edges(&c.triangles);
-            let links = Links::new(c.positions.len(), &edges).unwrap();
-            assert!(links.connected());
-            let centre = c.centroid();
-            for d in cube_directions() {
-                for o in [-0.3, 0.0, 0.2] {
-                    let plane = Plane::through(centre + d * o, d);
-                    let Ok(s) = Section::new(&c, &edges, plane, 1e-9) else {
-                        continue;
-                    };
-                    for region in 0..s.regions.len() {
-                        let a = virtual_pieces(&c, &edges, &s, &[region]);
-                        let b = links.pieces(&edges, &s, region);
-                        // The same partition: the labels correspond one to one.
-                        let distinct = |mut l: Vec<(u32, u32)>| {
-                            l.sort_unstable();
-                            l.dedup();
-                            l.len()
-                        };
-                        let pairs: Vec<(u32, u32)> = a.iter().copied().zip(b).collect();
-                        let n = distinct(pairs.clone());
-                        assert_eq!(n, distinct(pairs.iter().map(|p| (p.0, 0)).collect()));
-                        assert_eq!(n, distinct(pairs.iter().map(|p| (0, p.1)).collect()));
-                    }
-                }
-            }
-        }
-    }
 
     #[test]
     fn cube_directions_are_unit_distinct_and_closed_under_axis_flips() {

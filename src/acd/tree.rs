@@ -259,9 +259,15 @@ impl Decomposition {
             eps,
         };
         let first = |s: &Search, list| first_cut(s, list, self.min_piece);
+        // The goals at one knot share its planes.
+        let mut laid: Option<Planes> = None;
         for (goal, knot, knot_normal) in goals {
             let s = search(goal, knot, knot_normal, m.concavity);
-            let planes = Planes::new(&s);
+            let planes = match laid.take() {
+                Some(planes) if planes.knot() == knot => planes.for_goal(s),
+                _ => Planes::new(s),
+            };
+            let planes = laid.insert(planes);
             let narrowest = planes.narrowest();
             if goal != Goal::Resolve {
                 // A handle or a ring is cut only where the cut opens or separates it; when no
@@ -284,7 +290,7 @@ impl Decomposition {
         // being cut where it can be.
         for (knot, concavity) in other_knots(c, m.knot_vertex, m.concavity)? {
             let s = search(Goal::Resolve, knot, None, concavity);
-            if let Some(found) = first(&s, Planes::new(&s).narrowest()) {
+            if let Some(found) = first(&s, Planes::new(s).narrowest()) {
                 return Ok(Some(found));
             }
         }
