@@ -418,14 +418,8 @@ impl State {
 
     /// Every edge once, as (smaller, larger) vertex.
     fn edges(&self) -> Vec<(u32, u32)> {
-        let mut e: Vec<(u32, u32)> = self
-            .triangles
-            .iter()
-            .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
-            .collect();
-        e.par_sort_unstable();
-        e.dedup();
-        e
+        let edges = super::topology::edges(&self.triangles).edges;
+        edges.iter().map(|e| (e.a, e.b)).collect()
     }
 
     /// The collapse point of edge a–b and its error.

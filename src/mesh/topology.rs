@@ -2,7 +2,6 @@
 //!
 //! Everything here is computed from the triangle list alone (no positions), in O(n log n) at most.
 
-use rayon::slice::ParallelSliceMut;
 use std::collections::HashMap;
 
 /// An undirected edge and the triangles around it.
@@ -32,18 +31,10 @@ pub struct Edges {
     pub triangle_edges: Vec<[u32; 3]>,
 }
 
-/// Finds every edge of `triangles` with the number of triangles around it (sorting, O(n log n)).
+/// Finds every edge of `triangles` with the number of triangles around it (linear, but for sorting
+/// the few sides at each vertex).
 pub fn edges(triangles: &[[u32; 3]]) -> Edges {
-    let mut sides: Vec<(u64, u32)> = Vec::with_capacity(triangles.len() * 3);
-    for (t, tri) in triangles.iter().enumerate() {
-        for k in 0..3 {
-            let (u, v) = (tri[k], tri[(k + 1) % 3]);
-            let key = (u64::from(u.min(v)) << 32) | u64::from(u.max(v));
-            sides.push((key, (t as u32) * 3 + k as u32));
-        }
-    }
-    // The keys are distinct (one per corner), so any sort gives this order.
-    sides.par_sort_unstable();
+    let sides = sides_by_edge(triangles);
     let mut edges = Vec::new();
     let mut triangle_edges = vec![[0u32; 3]; triangles.len()];
     let mut i = 0;
@@ -73,6 +64,44 @@ pub fn edges(triangles: &[[u32; 3]]) -> Edges {
         edges,
         triangle_edges,
     }
+}
+
+/// Every triangle side as (edge key, corner): the key is `(a << 32) | b` for the edge's smaller and
+/// larger vertex a and b, the corner `3t + k` for side k of triangle t. In increasing order (the
+/// pairs are distinct): by a counting sort on a, then a sort of each vertex's few sides.
+fn sides_by_edge(triangles: &[[u32; 3]]) -> Vec<(u64, u32)> {
+    let n = triangles
+        .iter()
+        .flatten()
+        .max()
+        .map_or(0, |&m| m as usize + 1);
+    let ends = |t: &[u32; 3], k: usize| {
+        let (u, v) = (t[k], t[(k + 1) % 3]);
+        (u.min(v), u.max(v))
+    };
+    let mut start = vec![0u32; n + 1];
+    for t in triangles {
+        for k in 0..3 {
+            start[ends(t, k).0 as usize + 1] += 1;
+        }
+    }
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut sides = vec![(0u64, 0u32); triangles.len() * 3];
+    for (i, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = ends(t, k);
+            let slot = &mut fill[a as usize];
+            sides[*slot as usize] = ((u64::from(a) << 32) | u64::from(b), (i * 3 + k) as u32);
+            *slot += 1;
+        }
+    }
+    for v in 0..n {
+        sides[start[v] as usize..start[v + 1] as usize].sort_unstable();
+    }
+    sides
 }
 
 /// For every vertex, the triangles that use it, stored compactly (CSR).
