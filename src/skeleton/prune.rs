@@ -10,7 +10,9 @@
 //! whether they join at one branch joint or at two a little apart. Two branch joints of one part
 //! closer to each other, along the graph, than the part is thick (the smallest side of its
 //! principal box) lie in one junction of the shape and become one joint, so the graph's topology
-//! follows the shape (the robustness test of the paper's §5, Table 2, counts branch joints).
+//! follows the shape (the robustness test of the paper's §5, Table 2, counts branch joints) —
+//! unless the limbs of each leave it away from the other: then they are two junctions in series,
+//! the shoulders and the hips of a squat trunk.
 
 use super::{NodeKind, Skeleton};
 use glam::DVec3;
@@ -71,12 +73,28 @@ impl Skeleton {
                     continue;
                 }
                 let thickness = crate::mesh::pca::oriented_extents(&surface(part)).min_element();
-                if length < thickness {
+                if length < thickness && !self.in_series(&adjacency, a, &chain, b) {
                     return Some((a, chain, b));
                 }
             }
         }
         None
+    }
+
+    /// Whether branch nodes `a` and `b`, joined by `chain`, are two junctions one after the other
+    /// (shoulders and hips on a short trunk) rather than one split by the matching: every other
+    /// bone of `a` leaves it away from `b`, and every other bone of `b` away from `a` (their far
+    /// ends project on the line from `a` to `b` outside the segment between them). Where a split
+    /// junction's limbs meet, some of them leave between the two.
+    fn in_series(&self, adjacency: &[Vec<usize>], a: usize, chain: &[usize], b: usize) -> bool {
+        let (pa, pb) = (self.joints[a], self.joints[b]);
+        let ab = pb - pa;
+        let along = |w: usize| (self.joints[w] - pa).dot(ab) / ab.length_squared();
+        let toward_b = chain.first().copied().unwrap_or(b);
+        let toward_a = chain.last().copied().unwrap_or(a);
+        let others =
+            |v: usize, inner: usize| adjacency[v].iter().copied().filter(move |&w| w != inner);
+        others(a, toward_b).all(|w| along(w) <= 0.0) && others(b, toward_a).all(|w| along(w) >= 1.0)
     }
 
     /// Replaces `a`, the nodes of `chain` and `b` by one node at the midpoint of `a` and `b`
@@ -263,6 +281,34 @@ mod tests {
         s.merge_junctions(|_| slab(0.15));
         assert_eq!(s.joints.len(), 6);
         assert_eq!(s.bones.len(), 5);
+    }
+
+    #[test]
+    fn junctions_whose_limbs_leave_away_from_each_other_stay_two() {
+        // A squat trunk: the shoulders' limbs all leave on one side, the hips' on the other
+        // (unlike the chest's neck and spine, which leave between its branch joints).
+        let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+        let mut s = Skeleton {
+            joints: vec![
+                p(0.0, 0.1),
+                p(0.0, -0.1),
+                p(-1.0, 0.15),
+                p(1.0, 0.15),
+                p(0.0, 1.0),
+                p(-0.5, -1.0),
+                p(0.5, -1.0),
+            ],
+            kinds: vec![NodeKind::Part(0); 7],
+            bones: vec![[0, 1], [0, 2], [0, 3], [0, 4], [1, 5], [1, 6]],
+            bone_parts: vec![0; 6],
+            ..Default::default()
+        };
+        s.merge_junctions(|_| slab(0.15));
+        assert_eq!(s.joints.len(), 7);
+        // One limb of the shoulders leaving between the two makes it one junction again.
+        s.joints[2] = p(-1.0, 0.0);
+        s.merge_junctions(|_| slab(0.15));
+        assert_eq!(s.joints.len(), 6);
     }
 
     #[test]
