@@ -18,7 +18,9 @@ For every mesh, back to back (the machine's speed drifts, so only figures of one
 - cgal: CGAL's mean curvature flow skeleton (../shared/peers/cgal_skel.sh), which needs a closed
         mesh: the input goes through make_watertight.sh first (the generated character is closed
         already and has its own .off). Its extraction seconds are set against sssrig's whole rig of
-        the original mesh, and of the closed copy too (the mesh CGAL was given).
+        the original mesh, and of the closed copy too (the mesh CGAL was given). With cgal, the
+        three run in turn (rig, CGAL, rig of the closed copy, --repeat times, after one CGAL run
+        not counted that checks the mesh), and those rig runs are sssrig's row.
 
 Meshes: the five corpus characters (../shared/corpus/unrigged), samples/stick_figure.glb, and the
 peers' capsule `character` (made by make_character.sh into DIR). Each peer script installs what it
@@ -93,16 +95,24 @@ def mesh_plan(names, out):
 
 def sssrig_rig(mesh, out_glb, repeat):
     """Median wall time of `sssrig rig`, the median of each stage of its report, and the rig's size."""
+    return merged_rigs([rig_once(mesh, out_glb) for _ in range(repeat)])
+
+
+def rig_once(mesh, out_glb):
+    """One `sssrig rig` process: its wall time and its report."""
     report = out_glb[:-4] + "_report.json"
-    walls, stages = [], {}
-    for _ in range(repeat):
-        p, wall = timed([BINARY, "-q", "rig", mesh, "-o", out_glb, "--report", report])
-        if p.returncode != 0:
-            raise RuntimeError(p.stderr.strip())
-        walls.append(wall)
-        r = json.load(open(report))
+    p, wall = timed([BINARY, "-q", "rig", mesh, "-o", out_glb, "--report", report])
+    if p.returncode != 0:
+        raise RuntimeError(p.stderr.strip())
+    return wall, json.load(open(report))
+
+
+def merged_rigs(runs):
+    walls, stages = [w for w, _ in runs], {}
+    for _, r in runs:
         for stage, s in r["seconds"]:
             stages.setdefault(stage, []).append(s)
+    r = runs[-1][1]
     return {"rig_s": median(walls), "rig_runs": walls,
             "stages_s": {k: median(v) for k, v in stages.items()},
             "joints": r["joints"], "components": r["components"], "solid": r["solid"]}
@@ -199,20 +209,36 @@ def closed_inputs(mesh, closed_off, work):
     yield "make_watertight.sh", off, glb
 
 
-def cgal(closed_off, out_txt, repeat):
-    secs, loads, walls, r = [], [], [], None
-    for _ in range(repeat):
-        p, wall = timed(["bash", os.path.join(PEERS, "cgal_skel.sh"), closed_off, out_txt])
-        r = result_line(p.stdout, "CGAL_SKEL ")
-        if r is None or "error" in r:
-            raise RuntimeError((r or {}).get("error") or p.stderr.strip()[-300:])
-        secs.append(float(r["seconds"]))
-        loads.append(float(r["load_seconds"]))
-        walls.append(wall)
-    return {"seconds": median(secs), "runs": secs, "load_s": median(loads),
-            "process_s": median(walls), "triangles": int(r["triangles"]),
+def cgal_once(closed_off, out_txt):
+    """One run of CGAL's skeleton: its result line and the process's wall time."""
+    p, wall = timed(["bash", os.path.join(PEERS, "cgal_skel.sh"), closed_off, out_txt])
+    r = result_line(p.stdout, "CGAL_SKEL ")
+    if r is None or "error" in r:
+        raise RuntimeError((r or {}).get("error") or p.stderr.strip()[-300:])
+    return r, wall
+
+
+def merged_cgal(runs):
+    r = runs[-1][0]
+    return {"seconds": median([float(x["seconds"]) for x, _ in runs]),
+            "runs": [float(x["seconds"]) for x, _ in runs],
+            "load_s": median([float(x["load_seconds"]) for x, _ in runs]),
+            "process_s": median([w for _, w in runs]), "triangles": int(r["triangles"]),
             "skeleton_vertices": int(r["skeleton_vertices"]),
             "branch_points": int(r["branch_points"]), "end_points": int(r["end_points"])}
+
+
+def paired(mesh, rigged, closed_off, closed_glb, closed_rigged, out_txt, repeat):
+    """sssrig's rig of the mesh, CGAL on its closed copy and sssrig's rig of that copy (when it is
+    another mesh), each run once in turn, `repeat` times: a drift of the machine's speed then
+    touches both sides of a ratio alike."""
+    rigs, cgals, closed = [], [], []
+    for _ in range(repeat):
+        rigs.append(rig_once(mesh, rigged))
+        cgals.append(cgal_once(closed_off, out_txt))
+        if closed_glb:
+            closed.append(rig_once(closed_glb, closed_rigged))
+    return merged_rigs(rigs), merged_cgal(cgals), merged_rigs(closed) if closed else None
 
 
 def attempt(row, key, fn, *args):
@@ -227,9 +253,32 @@ def bench_mesh(name, mesh, gt, closed_off, tools, repeat, out):
     work = os.path.join(out, name)
     os.makedirs(work, exist_ok=True)
     row = {"mesh": name, "input": mesh, "triangles": triangles(mesh)}
-    log(f"{name}: sssrig rig")
     rigged = os.path.join(work, name + "_sssrig.glb")
-    row["sssrig"] = sssrig_rig(mesh, rigged, repeat)
+    if "cgal" in tools:
+        log(f"{name}: sssrig rig in turn with CGAL on a closed mesh")
+        row["cgal"] = {"error": "no closed mesh"}
+        try:
+            for how, off, glb in closed_inputs(mesh, closed_off, work):
+                try:
+                    # One run to see that CGAL takes this mesh (not counted).
+                    cgal_once(off, os.path.join(work, name + "_cgal.txt"))
+                except RuntimeError as e:
+                    row["cgal"] = {"error": str(e), "input": how}
+                    log(f"{name}: cgal on {how} failed: {e}")
+                    continue
+                row["sssrig"], row["cgal"], closed = paired(
+                    mesh, rigged, off, glb, os.path.join(work, name + "_closed_sssrig.glb"),
+                    os.path.join(work, name + "_cgal.txt"), repeat)
+                row["cgal"]["input"] = how
+                if closed:
+                    row["sssrig_closed"] = closed
+                break
+        except Exception as e:
+            row["cgal"] = {"error": str(e)}
+            log(f"{name}: cgal failed: {e}")
+    if "sssrig" not in row:
+        log(f"{name}: sssrig rig")
+        row["sssrig"] = sssrig_rig(mesh, rigged, repeat)
     if "acd" in tools:
         log(f"{name}: sssrig decompose, CoACD")
         s, leaves = bench_acd.sssrig(mesh, repeat, os.path.join(work, name + "_parts.json"))
@@ -245,25 +294,6 @@ def bench_mesh(name, mesh, gt, closed_off, tools, repeat, out):
             row["score_sssrig"] = score(gt, rigged)
             if row["heat"].get("out"):
                 row["score_heat"] = score(gt, row["heat"]["out"])
-    if "cgal" in tools:
-        log(f"{name}: CGAL on a closed mesh")
-        row["cgal"] = {"error": "no closed mesh"}
-        try:
-            for how, off, glb in closed_inputs(mesh, closed_off, work):
-                try:
-                    row["cgal"] = cgal(off, os.path.join(work, name + "_cgal.txt"), repeat)
-                except RuntimeError as e:
-                    row["cgal"] = {"error": str(e), "input": how}
-                    log(f"{name}: cgal on {how} failed: {e}")
-                    continue
-                row["cgal"]["input"] = how
-                if glb:
-                    row["sssrig_closed"] = sssrig_rig(
-                        glb, os.path.join(work, name + "_closed_sssrig.glb"), repeat)
-                break
-        except Exception as e:
-            row["cgal"] = {"error": str(e)}
-            log(f"{name}: cgal failed: {e}")
     return row
 
 
