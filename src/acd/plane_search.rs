@@ -70,9 +70,10 @@ pub struct Candidate {
 /// ranks only that many.
 pub const TRIED: usize = 8;
 
-/// The candidate planes around a knot, with their cross-sections (each found once) and what has
-/// been assessed of them (each plane at most once, and its score only when a ranking needs it), so
-/// that [`Planes::narrowest`] and [`Planes::every`] share the work.
+/// The candidate planes around a knot, with their cross-sections (each found once, and shared by
+/// the goals at one knot through [`Planes::for_goal`]) and what has been assessed of them (each
+/// plane at most once, and its score only when a ranking needs it), so that [`Planes::narrowest`]
+/// and [`Planes::every`] share the work.
 ///
 /// The plane through the knot itself passes through vertices and is moved off them
 /// ([`Section::new`]), to one side or the other: both sides are candidates (at an inner corner they
@@ -135,7 +136,7 @@ impl<'a> Planes<'a> {
             })
             .collect();
         let links = Links::new(c.positions.len(), edges).filter(Links::connected);
-        Planes::laid(search, laid, links)
+        Planes::from_laid(search, laid, links)
     }
 
     /// The same planes for `search`, another goal at the same knot of the same component: their
@@ -143,7 +144,7 @@ impl<'a> Planes<'a> {
     pub fn for_goal(self, search: Search<'a>) -> Planes<'a> {
         debug_assert!(std::ptr::eq(search.component, self.search.component));
         debug_assert_eq!(search.knot, self.search.knot);
-        Planes::laid(search, self.laid, self.links)
+        Planes::from_laid(search, self.laid, self.links)
     }
 
     /// The knot the planes were laid at.
@@ -153,7 +154,11 @@ impl<'a> Planes<'a> {
 
     /// The planes `laid` for `search` (the cuts of each: its region nearest the knot, and for
     /// [`Goal::Resolve`] also with the one beside it), ordered by area then nearness.
-    fn laid(search: Search<'a>, laid: Vec<(Arc<Section>, bool)>, links: Option<Links>) -> Self {
+    fn from_laid(
+        search: Search<'a>,
+        laid: Vec<(Arc<Section>, bool)>,
+        links: Option<Links>,
+    ) -> Self {
         let knot = search.component.positions[search.knot];
         let reach = SIBLING_REACH * search.concavity;
         let mut examined: Vec<Examined> = laid

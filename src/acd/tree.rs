@@ -260,14 +260,14 @@ impl Decomposition {
         };
         let first = |s: &Search, list| first_cut(s, list, self.min_piece);
         // The goals at one knot share its planes.
-        let mut laid: Option<Planes> = None;
+        let mut previous: Option<Planes> = None;
         for (goal, knot, knot_normal) in goals {
             let s = search(goal, knot, knot_normal, m.concavity);
-            let planes = match laid.take() {
+            let planes = match previous.take() {
                 Some(planes) if planes.knot() == knot => planes.for_goal(s),
                 _ => Planes::new(s),
             };
-            let planes = laid.insert(planes);
+            let planes = previous.insert(planes);
             let narrowest = planes.narrowest();
             if goal != Goal::Resolve {
                 // A handle or a ring is cut only where the cut opens or separates it; when no
