@@ -418,8 +418,7 @@ impl State {
 
     /// Every edge once, as (smaller, larger) vertex.
     fn edges(&self) -> Vec<(u32, u32)> {
-        let edges = super::topology::edges(&self.triangles).edges;
-        edges.iter().map(|e| (e.a, e.b)).collect()
+        super::topology::edge_ends(&self.triangles)
     }
 
     /// The collapse point of edge a–b and its error.

@@ -66,6 +66,16 @@ pub fn edges(triangles: &[[u32; 3]]) -> Edges {
     }
 }
 
+/// Every undirected edge of `triangles` once, as (smaller, larger) vertex, in increasing order.
+pub fn edge_ends(triangles: &[[u32; 3]]) -> Vec<(u32, u32)> {
+    let mut ends: Vec<(u32, u32)> = sides_by_edge(triangles)
+        .into_iter()
+        .map(|(key, _)| ((key >> 32) as u32, key as u32))
+        .collect();
+    ends.dedup();
+    ends
+}
+
 /// Every triangle side as (edge key, corner): the key is `(a << 32) | b` for the edge's smaller and
 /// larger vertex a and b, the corner `3t + k` for side k of triangle t. In increasing order (the
 /// pairs are distinct): by a counting sort on a, then a sort of each vertex's few sides.
