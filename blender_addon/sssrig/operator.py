@@ -58,7 +58,7 @@ class SSSRIG_OT_auto_rig(bpy.types.Operator):
                     "bounding-box diagonal, even within Tau, so thin limbs get bones (0: Tau alone)")
     min_bone_length: FloatProperty(
         name="Minimum Bone Length", default=0.03, min=0.0, soft_max=0.5, precision=3,
-        description="Merge joints closer than this fraction of the bounding-box diagonal")
+        description="Merge joints joined by bones shorter than this fraction of the bounding-box diagonal")
     max_influences: IntProperty(
         name="Maximum Influences", default=4, min=1, max=4,
         description="Most bones that move one vertex")

@@ -19,7 +19,8 @@ pub struct RigOptions {
     pub solid: SolidOptions,
     /// SSS's options (τ, method, measure…).
     pub sss: SssOptions,
-    /// Joints closer than this fraction of the bounding-box diagonal are merged.
+    /// Joints joined by bones shorter than this fraction of the bounding-box diagonal are merged
+    /// (a chain of short bones into joints about this far apart).
     pub min_bone_length: f64,
     /// Most influences per vertex (1 to 4).
     pub max_influences: usize,

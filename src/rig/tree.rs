@@ -35,8 +35,9 @@ struct Edge {
     strength: f64,
 }
 
-/// Builds the joint tree of `s`. Nodes closer than `min_bone` are merged (opening centroids keep
-/// their place: joints belong where parts meet); cycles are broken by keeping a maximum spanning
+/// Builds the joint tree of `s`. Nodes joined by bones shorter than `min_bone` are merged into
+/// groups no wider than about `min_bone` (opening centroids keep their place: joints belong where
+/// parts meet); cycles are broken by keeping a maximum spanning
 /// tree by strength; separate pieces are linked at their closest joints; the root is the node of
 /// the largest part (by `part_volume`) nearest the graph's centre.
 pub fn joint_tree(s: &Skeleton, min_bone: f64, part_volume: impl Fn(usize) -> f64) -> JointTree {
@@ -55,17 +56,32 @@ pub fn joint_tree(s: &Skeleton, min_bone: f64, part_volume: impl Fn(usize) -> f6
     orient(root, &positions, &adjacency, &rep, s.joints.len())
 }
 
-/// Merges nodes joined by bones shorter than `min_bone`. Returns each node's representative and
-/// the representatives' positions (indexed by node).
+/// Merges nodes joined by bones shorter than `min_bone`, shortest bones first, while the two
+/// groups a bone joins have centres (mean node positions) closer than `min_bone`: a cluster of
+/// nodes becomes one joint, a long chain of short bones joints about `min_bone` apart (merged
+/// whole, a thigh cut into short axis links became one joint spanning it). Returns each node's
+/// representative and the representatives' positions (indexed by node).
 fn merge_short(s: &Skeleton, min_bone: f64) -> (Vec<usize>, Vec<DVec3>) {
     let n = s.joints.len();
     let mut uf = UnionFind::new(n);
     let mut order: Vec<usize> = (0..s.bones.len()).collect();
     order.sort_by(|&a, &b| length(s, a).total_cmp(&length(s, b)));
+    // Each group's sum of positions and size, at its union-find root.
+    let mut sum: Vec<(DVec3, f64)> = s.joints.iter().map(|&p| (p, 1.0)).collect();
     for b in order {
         let [x, y] = s.bones[b];
-        if length(s, b) < min_bone {
-            uf.union(x as u32, y as u32);
+        if length(s, b) >= min_bone {
+            break;
+        }
+        let (rx, ry) = (uf.find(x as u32), uf.find(y as u32));
+        if rx == ry {
+            continue;
+        }
+        let (a, c) = (sum[rx as usize], sum[ry as usize]);
+        if (a.0 / a.1).distance(c.0 / c.1) < min_bone {
+            uf.union(rx, ry);
+            let r = uf.find(rx) as usize;
+            sum[r] = (a.0 + c.0, a.1 + c.1);
         }
     }
     let mut groups: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
@@ -397,5 +413,51 @@ fn direction_word(d: DVec3) -> &'static str {
         "front"
     } else {
         "back"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A skeleton of one part: `joints`, with `bones` between them.
+    fn skeleton(joints: Vec<DVec3>, bones: Vec<[usize; 2]>) -> Skeleton {
+        Skeleton {
+            kinds: vec![NodeKind::Part(0); joints.len()],
+            bone_parts: vec![0; bones.len()],
+            joints,
+            bones,
+            parts: vec![0],
+            openings: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_chain_of_short_bones_keeps_joints_along_it() {
+        // 21 nodes a quarter apart: 5 long, every bone shorter than the minimum of 1.
+        let s = skeleton(
+            (0..21).map(|i| DVec3::X * (0.25 * i as f64)).collect(),
+            (1..21).map(|i| [i - 1, i]).collect(),
+        );
+        let t = joint_tree(&s, 1.0, |_| 1.0);
+        assert!(t.positions.len() >= 3, "{:?}", t.positions);
+        for (v, &j) in t.joint_of_node.iter().enumerate() {
+            assert!(s.joints[v].distance(t.positions[j]) < 1.0, "node {v}");
+        }
+        let xs = || t.positions.iter().map(|p| p.x);
+        assert!(xs().fold(f64::INFINITY, f64::min) < 1.0);
+        assert!(xs().fold(0.0, f64::max) > 4.0);
+    }
+
+    #[test]
+    fn a_cluster_of_close_nodes_is_one_joint() {
+        // A centre and four nodes 0.3 round it, the minimum 1.
+        let around = [DVec3::X, DVec3::Y, -DVec3::X, -DVec3::Z].map(|d| d * 0.3);
+        let s = skeleton(
+            std::iter::once(DVec3::ZERO).chain(around).collect(),
+            (1..5).map(|i| [0, i]).collect(),
+        );
+        let t = joint_tree(&s, 1.0, |_| 1.0);
+        assert_eq!(t.positions.len(), 1, "{:?}", t.positions);
     }
 }
