@@ -145,10 +145,40 @@ pub struct Axis {
 
 /// PA(H_C) through the hull's centre of mass, clipped to the hull, and its k evenly spaced
 /// points, k ≥ 3 so the axis always has two ends and a middle.
+///
+/// A squat part (see [`squat`]) with two openings takes the line between them instead, through
+/// the same centre: its hull is about as wide every way, so PA points wherever the hull happens
+/// to bulge (a bison's trunk slice, taller than it is long, got a PA from its hump down to its
+/// belly), and a chain along it between the openings, which lie on another line, zig-zags.
 pub fn axis_points(shape: &ComponentShape, min_link: f64) -> Option<Axis> {
-    let (verts, tris) = shape.hull;
-    let (samples, weights) = surface_samples(verts, tris);
+    let (samples, weights) = surface_samples(shape.hull.0, shape.hull.1);
     let dir = principal_axis(&samples, &weights)?.direction;
+    let axis = axis_along(shape, dir, min_link, &samples, &weights)?;
+    let between = match shape.openings {
+        [a, b] if squat(&axis) => (*b - *a).normalize_or_zero(),
+        _ => DVec3::ZERO,
+    };
+    if between == DVec3::ZERO {
+        return Some(axis);
+    }
+    axis_along(shape, between, min_link, &samples, &weights).or(Some(axis))
+}
+
+/// A part is squat when half its length along its axis is under twice its thickness.
+fn squat(axis: &Axis) -> bool {
+    axis.half_length < 2.0 * axis.thickness
+}
+
+/// The axis along `dir` through the hull's centre of mass, clipped to the hull, with its points
+/// and the thickness of the hull's surface `samples` around it.
+fn axis_along(
+    shape: &ComponentShape,
+    dir: DVec3,
+    min_link: f64,
+    samples: &[DVec3],
+    weights: &[f64],
+) -> Option<Axis> {
+    let (verts, tris) = shape.hull;
     let line = Line {
         point: shape.hull_centroid,
         direction: dir,
@@ -167,7 +197,7 @@ pub fn axis_points(shape: &ComponentShape, min_link: f64) -> Option<Axis> {
     let total: f64 = weights.iter().sum();
     let spread: f64 = samples
         .iter()
-        .zip(&weights)
+        .zip(weights)
         .map(|(&q, &w)| w * line.distance(q).powi(2))
         .sum();
     Some(Axis {
@@ -210,19 +240,19 @@ fn by_axis(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
     // Link lengths are measured in the part's own axis length: against a unit as large as the
     // whole solid, sending the two ends' openings of a shin to one middle point would cost less
     // than the second axis point it saves (s2), and the leg would fold back on itself.
-    let assigned = optimal_matching(shape.openings, pts, p.weights, 2.0 * axis.half_length);
-    let mut used: Vec<usize> = assigned.clone();
-    used.sort_unstable();
-    used.dedup();
     let centre = ts
         .iter()
         .enumerate()
         .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
         .map_or(0, |(i, _)| i);
+    let assigned = optimal_matching(shape.openings, pts, p.weights, 2.0 * axis.half_length);
+    let mut used: Vec<usize> = assigned.clone();
+    used.sort_unstable();
+    used.dedup();
     let last = pts.len() - 1;
     let mut chain = used.clone();
     if used == [centre] {
-        if axis.half_length >= 2.0 * axis.thickness {
+        if !squat(&axis) {
             chain = vec![0, centre, last];
         }
     } else if used.iter().all(|&i| i <= centre) && used.iter().any(|&i| i < centre) {
@@ -371,3 +401,46 @@ const SAMPLE_SPACING: f64 = 1.0 / 32.0;
 
 /// The most pieces a side of a hull triangle is split into for PA's samples.
 const MAX_SPLIT: usize = 3;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::acd::component::tests::box_component;
+    use crate::mesh::topology::edges;
+
+    /// The distance from `p` to the line through `a` and `b`.
+    fn off_line(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+        let d = (b - a).normalize();
+        (p - a).cross(d).length()
+    }
+
+    #[test]
+    fn a_squat_part_chains_its_two_openings_along_the_line_between_them() {
+        // A box nearly as deep and high as it is long: PA runs along x, but its openings sit
+        // across it, on the bottom and top faces, one towards each end.
+        let c = box_component(DVec3::new(1.0, 0.9, 0.8));
+        let e = edges(&c.triangles);
+        let openings = [DVec3::new(0.2, 0.0, 0.4), DVec3::new(0.8, 0.9, 0.4)];
+        let shape = ComponentShape {
+            centroid: c.centroid(),
+            hull_centroid: c.centroid(),
+            hull: (&c.positions, &c.triangles),
+            openings: &openings,
+            component: &c,
+            edges: &e,
+        };
+        let params = LocalParams {
+            method: Method::PrincipalAxis,
+            min_link: 0.1,
+            weights: MatchWeights::default(),
+        };
+        let local = local_skeleton(&shape, &params);
+        assert!(local.nodes.len() > 3, "{:?}", local.nodes);
+        // Its own nodes stay near that line (cross-sections of a box clipped unevenly move them a
+        // little); along PA they would sit up to a quarter of the box away from it.
+        for p in &local.nodes {
+            let d = off_line(*p, openings[0], openings[1]);
+            assert!(d < 0.1, "{p:?} is {d} off the line between the openings");
+        }
+    }
+}
