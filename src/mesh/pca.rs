@@ -15,6 +15,27 @@ pub fn principal_axes(points: &[DVec3]) -> [DVec3; 3] {
     symmetric_eigenvectors(cov * (1.0 / n))
 }
 
+/// The mean of `points` weighted by `weights` and their weighted covariance about it; `None` when
+/// the weights do not sum to a positive number.
+pub fn weighted_covariance(points: &[DVec3], weights: &[f64]) -> Option<(DVec3, DMat3)> {
+    let total: f64 = weights.iter().sum();
+    if total.is_nan() || total <= 0.0 {
+        return None;
+    }
+    let mean = points
+        .iter()
+        .zip(weights)
+        .map(|(&p, &w)| p * w)
+        .sum::<DVec3>()
+        / total;
+    let mut cov = DMat3::ZERO;
+    for (&p, &w) in points.iter().zip(weights) {
+        let d = p - mean;
+        cov += DMat3::from_cols(d * (d.x * w), d * (d.y * w), d * (d.z * w));
+    }
+    Some((mean, cov * (1.0 / total)))
+}
+
 /// Eigenvectors of a symmetric 3×3 matrix by cyclic Jacobi rotations, sorted by decreasing
 /// eigenvalue (Golub & Van Loan, Matrix Computations, §8.5).
 pub fn symmetric_eigenvectors(m: DMat3) -> [DVec3; 3] {

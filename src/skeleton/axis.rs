@@ -1,8 +1,8 @@
 //! The principal axis (paper §3): the line ℓ minimising Σ_x dist(x, ℓ) over a point set — the sum
 //! of distances, not of squared distances — and its use on a component's convex hull (§4.1).
 
-use crate::mesh::pca::symmetric_eigenvectors;
-use glam::{DMat3, DVec3};
+use crate::mesh::pca::{symmetric_eigenvectors, weighted_covariance};
+use glam::DVec3;
 
 /// A line through `point` along the unit vector `direction`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,22 +33,8 @@ impl Line {
 
 /// The weighted least-squares line (weighted mean and the covariance's main eigenvector).
 fn least_squares_line(points: &[DVec3], weights: &[f64]) -> Option<Line> {
-    let total: f64 = weights.iter().sum();
-    if total.is_nan() || total <= 0.0 {
-        return None;
-    }
-    let mean = points
-        .iter()
-        .zip(weights)
-        .map(|(&p, &w)| p * w)
-        .sum::<DVec3>()
-        / total;
-    let mut cov = DMat3::ZERO;
-    for (&p, &w) in points.iter().zip(weights) {
-        let d = p - mean;
-        cov += DMat3::from_cols(d * (d.x * w), d * (d.y * w), d * (d.z * w));
-    }
-    let direction = symmetric_eigenvectors(cov * (1.0 / total))[0];
+    let (mean, cov) = weighted_covariance(points, weights)?;
+    let direction = symmetric_eigenvectors(cov)[0];
     (direction.length() > 0.5).then(|| Line {
         point: mean,
         direction: direction.normalize(),

@@ -6,11 +6,12 @@ use super::matching::{optimal_matching, MatchWeights};
 use crate::acd::section::{inside, signed_area, Plane, Region, Section};
 use crate::acd::Component;
 use crate::mesh::geometry::{outward_planes, segment_triangle};
+use crate::mesh::pca::{symmetric_eigenvectors, weighted_covariance};
 use crate::mesh::proxy::band::closest_point;
 use crate::mesh::topology::Edges;
 use crate::mesh::winding::winding_number_of;
 use crate::mesh::Aabb;
-use glam::{DVec2, DVec3};
+use glam::{DMat3, DVec2, DVec3};
 
 /// How a component's local skeleton is extracted (paper §4.1).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -146,23 +147,58 @@ pub struct Axis {
 /// PA(H_C) through the hull's centre of mass, clipped to the hull, and its k evenly spaced
 /// points, k ≥ 3 so the axis always has two ends and a middle.
 ///
-/// A squat part (see [`squat`]) with two openings takes the line between them instead, through
-/// the same centre: its hull is about as wide every way, so PA points wherever the hull happens
-/// to bulge (a bison's trunk slice, taller than it is long, got a PA from its hump down to its
-/// belly), and a chain along it between the openings, which lie on another line, zig-zags.
+/// A squat part (see [`squat`]) takes its axis from its openings instead, through the same
+/// centre: the line between them when it has two, their principal direction when they clearly
+/// have one ([`clear_direction`]). Its hull is about as wide every way, so PA points wherever the
+/// hull happens to bulge (a bison's trunk slice, taller than it is long, got a PA from its hump
+/// down to its belly; the stick figure's pelvis one from a hip up to the waist), and the chain
+/// along it between openings that lie on another line zig-zags or leaves the midline.
 pub fn axis_points(shape: &ComponentShape, min_link: f64) -> Option<Axis> {
     let (samples, weights) = surface_samples(shape.hull.0, shape.hull.1);
     let dir = principal_axis(&samples, &weights)?.direction;
     let axis = axis_along(shape, dir, min_link, &samples, &weights)?;
-    let between = match shape.openings {
-        [a, b] if squat(&axis) => (*b - *a).normalize_or_zero(),
-        _ => DVec3::ZERO,
-    };
-    if between == DVec3::ZERO {
+    if !squat(&axis) {
         return Some(axis);
     }
-    axis_along(shape, between, min_link, &samples, &weights).or(Some(axis))
+    let across = match shape.openings {
+        [a, b] => (*b - *a).normalize_or_zero(),
+        o => clear_direction(o, (&samples, &weights)).unwrap_or(DVec3::ZERO),
+    };
+    if across == DVec3::ZERO {
+        return Some(axis);
+    }
+    axis_along(shape, across, min_link, &samples, &weights).or(Some(axis))
 }
+
+/// The principal direction of the opening centroids `points` when they clearly have one: their
+/// spread along it at least [`CLEAR_SPREAD`] times their spread along the second, and a larger
+/// ratio than the hull's surface `hull` (samples, weights) has, so a hull that decides its axis
+/// better keeps it. It points away from the first opening.
+fn clear_direction(points: &[DVec3], hull: (&[DVec3], &[f64])) -> Option<DVec3> {
+    // The main direction of a covariance, and how many times more the points spread along it
+    // than along the second.
+    let main = |(_, cov): (DVec3, DMat3)| {
+        let [d, e, _] = symmetric_eigenvectors(cov);
+        (d, d.dot(cov * d) / e.dot(cov * e).max(f64::MIN_POSITIVE))
+    };
+    let (d, ratio) = main(weighted_covariance(points, &vec![1.0; points.len()])?);
+    let (_, hull_ratio) = main(weighted_covariance(hull.0, hull.1)?);
+    if points.len() < 3 || ratio < CLEAR_SPREAD.max(hull_ratio) {
+        return None;
+    }
+    let mean = points.iter().sum::<DVec3>() / points.len() as f64;
+    Some(if (points[0] - mean).dot(d) > 0.0 {
+        -d
+    } else {
+        d
+    })
+}
+
+/// How many times their spread along the second principal direction a squat part's openings must
+/// spread along the first to give it its axis: the stick figure's waist and two hips spread 2.62
+/// times more up than across (its hull's surface 1.13), 0 A.D.'s shoulders and waist 1.25 (the hull
+/// 1.55; a chest is about as wide as it is high).
+const CLEAR_SPREAD: f64 = 2.0;
 
 /// A part is squat when half its length along its axis is under twice its thickness.
 fn squat(axis: &Axis) -> bool {
@@ -414,27 +450,32 @@ mod tests {
         (p - a).cross(d).length()
     }
 
+    /// The local skeleton of box `c` with `openings`, by the principal axis, links of `min_link`.
+    fn skeleton_of(c: &Component, openings: &[DVec3], min_link: f64) -> LocalSkeleton {
+        let e = edges(&c.triangles);
+        let shape = ComponentShape {
+            centroid: c.centroid(),
+            hull_centroid: c.centroid(),
+            hull: (&c.positions, &c.triangles),
+            openings,
+            component: c,
+            edges: &e,
+        };
+        let params = LocalParams {
+            method: Method::PrincipalAxis,
+            min_link,
+            weights: MatchWeights::default(),
+        };
+        local_skeleton(&shape, &params)
+    }
+
     #[test]
     fn a_squat_part_chains_its_two_openings_along_the_line_between_them() {
         // A box nearly as deep and high as it is long: PA runs along x, but its openings sit
         // across it, on the bottom and top faces, one towards each end.
         let c = box_component(DVec3::new(1.0, 0.9, 0.8));
-        let e = edges(&c.triangles);
         let openings = [DVec3::new(0.2, 0.0, 0.4), DVec3::new(0.8, 0.9, 0.4)];
-        let shape = ComponentShape {
-            centroid: c.centroid(),
-            hull_centroid: c.centroid(),
-            hull: (&c.positions, &c.triangles),
-            openings: &openings,
-            component: &c,
-            edges: &e,
-        };
-        let params = LocalParams {
-            method: Method::PrincipalAxis,
-            min_link: 0.1,
-            weights: MatchWeights::default(),
-        };
-        let local = local_skeleton(&shape, &params);
+        let local = skeleton_of(&c, &openings, 0.1);
         assert!(local.nodes.len() > 3, "{:?}", local.nodes);
         // Its own nodes stay near that line (cross-sections of a box clipped unevenly move them a
         // little); along PA they would sit up to a quarter of the box away from it.
@@ -442,5 +483,33 @@ mod tests {
             let d = off_line(*p, openings[0], openings[1]);
             assert!(d < 0.1, "{p:?} is {d} off the line between the openings");
         }
+    }
+
+    #[test]
+    fn a_squat_part_takes_the_clear_line_of_its_openings_and_only_a_clear_one() {
+        // A pelvis: wider than high, its waist above the middle and a hip at each side below.
+        // PA runs across; the openings spread three times more up than across.
+        let c = box_component(DVec3::new(0.4, 0.36, 0.2));
+        let pelvis = [
+            DVec3::new(0.2, 0.36, 0.1),
+            DVec3::new(0.08, 0.0, 0.1),
+            DVec3::new(0.32, 0.0, 0.1),
+        ];
+        let local = skeleton_of(&c, &pelvis, 0.05);
+        for p in &local.nodes[3..] {
+            assert!((p.x - 0.2).abs() < 0.01, "{p:?} is off the midline");
+        }
+        // Openings in the middles of the four sides spread about as much each way: no clear line,
+        // the part keeps its hull's axis.
+        let cross = [
+            DVec3::new(0.0, 0.18, 0.1),
+            DVec3::new(0.4, 0.18, 0.1),
+            DVec3::new(0.2, 0.0, 0.1),
+            DVec3::new(0.2, 0.36, 0.1),
+        ];
+        let (samples, weights) = surface_samples(&c.positions, &c.triangles);
+        assert_eq!(clear_direction(&cross, (&samples, &weights)), None);
+        let up = clear_direction(&pelvis, (&samples, &weights)).expect("a clear line");
+        assert!(up.y.abs() > 0.999, "{up:?}");
     }
 }
