@@ -80,7 +80,8 @@ enum Command {
         output: PathBuf,
         #[command(flatten)]
         sss: SssArgs,
-        /// Merge joints joined by bones shorter than this fraction of the bounding-box diagonal (a chain of short bones into joints about this far apart).
+        /// Merge joints joined by bones shorter than this fraction of the bounding-box diagonal
+        /// (a chain of short bones into joints about this far apart).
         #[arg(long, default_value_t = 0.03)]
         min_bone_length: f64,
         /// Most joints influencing one vertex (1 to 4).

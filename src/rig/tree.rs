@@ -36,10 +36,10 @@ struct Edge {
 }
 
 /// Builds the joint tree of `s`. Nodes joined by bones shorter than `min_bone` are merged into
-/// groups no wider than about `min_bone` (opening centroids keep their place: joints belong where
-/// parts meet); cycles are broken by keeping a maximum spanning
-/// tree by strength; separate pieces are linked at their closest joints; the root is the node of
-/// the largest part (by `part_volume`) nearest the graph's centre.
+/// groups about `min_bone` wide at most (opening centroids keep their place: joints belong where
+/// parts meet); cycles are broken by keeping a maximum spanning tree by strength; separate pieces
+/// are linked at their closest joints; the root is the node of the largest part (by
+/// `part_volume`) nearest the graph's centre.
 pub fn joint_tree(s: &Skeleton, min_bone: f64, part_volume: impl Fn(usize) -> f64) -> JointTree {
     let (rep, positions) = merge_short(s, min_bone);
     let edges = merged_edges(s, &rep);

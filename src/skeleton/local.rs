@@ -276,15 +276,15 @@ fn by_axis(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
     // Link lengths are measured in the part's own axis length: against a unit as large as the
     // whole solid, sending the two ends' openings of a shin to one middle point would cost less
     // than the second axis point it saves (s2), and the leg would fold back on itself.
+    let assigned = optimal_matching(shape.openings, pts, p.weights, 2.0 * axis.half_length);
+    let mut used: Vec<usize> = assigned.clone();
+    used.sort_unstable();
+    used.dedup();
     let centre = ts
         .iter()
         .enumerate()
         .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
         .map_or(0, |(i, _)| i);
-    let assigned = optimal_matching(shape.openings, pts, p.weights, 2.0 * axis.half_length);
-    let mut used: Vec<usize> = assigned.clone();
-    used.sort_unstable();
-    used.dedup();
     let last = pts.len() - 1;
     let mut chain = used.clone();
     if used == [centre] {
@@ -488,7 +488,8 @@ mod tests {
     #[test]
     fn a_squat_part_takes_the_clear_line_of_its_openings_and_only_a_clear_one() {
         // A pelvis: wider than high, its waist above the middle and a hip at each side below.
-        // PA runs across; the openings spread three times more up than across.
+        // Its hull's PA runs across it or corner to corner; the openings spread three times more up
+        // than across.
         let c = box_component(DVec3::new(0.4, 0.36, 0.2));
         let pelvis = [
             DVec3::new(0.2, 0.36, 0.1),
