@@ -140,9 +140,17 @@ fn merged_edges(s: &Skeleton, rep: &[usize]) -> Vec<Edge> {
     out
 }
 
-/// Kruskal's maximum spanning forest by strength (ties by bone order, so the result is
-/// deterministic): a cycle loses its weakest bone.
+/// The joint tree's bones: Kruskal's maximum spanning forest by strength (ties by bone order, so
+/// the result is deterministic), in which a cycle loses its weakest bone, unless another spanning
+/// forest has fewer branch joints ([`fewest_branches`]).
 fn spanning_tree(nodes: &[usize], edges: &[Edge]) -> Vec<Edge> {
+    let kept = kruskal(nodes, edges);
+    let kept = fewest_branches(nodes, edges, &kept).unwrap_or(kept);
+    kept.into_iter().map(|i| edges[i]).collect()
+}
+
+/// Kruskal's maximum spanning forest of `edges` by strength: the indices of the edges kept.
+fn kruskal(nodes: &[usize], edges: &[Edge]) -> Vec<usize> {
     let max = nodes.iter().copied().max().map_or(0, |m| m + 1);
     let mut uf = UnionFind::new(max);
     let mut order: Vec<usize> = (0..edges.len()).collect();
@@ -157,10 +165,126 @@ fn spanning_tree(nodes: &[usize], edges: &[Edge]) -> Vec<Edge> {
         let e = edges[i];
         if uf.find(e.a as u32) != uf.find(e.b as u32) {
             uf.union(e.a as u32, e.b as u32);
-            kept.push(e);
+            kept.push(i);
         }
     }
     kept
+}
+
+/// The most ways of dropping bones from cycles that [`fewest_branches`] tries.
+const MAX_DROPS: usize = 20_000;
+
+/// Among the spanning forests that drop as many breakable bones (openings) on cycles as `tree`
+/// does and have fewer branch joints (three bones or more) than it, the one that drops the least
+/// strength (then the first in bone order). A cycle of the skeleton is a handle of the solid, and
+/// where the proxy made one by fusing a hand to a hip, the contact's opening can be larger than
+/// the wrist's: the strongest tree then hangs the hand from the hip, a branch joint more than the
+/// arm ending in its hand. `None` when no forest has fewer branch joints, or when there are more
+/// than [`MAX_DROPS`] ways to try.
+fn fewest_branches(nodes: &[usize], edges: &[Edge], tree: &[usize]) -> Option<Vec<usize>> {
+    let drop = edges.len() - tree.len();
+    if drop == 0 {
+        return None;
+    }
+    let candidates = cycle_bones(edges, tree);
+    let candidates: Vec<usize> = candidates
+        .into_iter()
+        .filter(|&i| edges[i].strength.is_finite())
+        .collect();
+    if candidates.len() < drop || choose(candidates.len(), drop) > MAX_DROPS {
+        return None;
+    }
+    let max = nodes.iter().copied().max().map_or(0, |m| m + 1);
+    let branches = |kept: &[bool]| -> Option<usize> {
+        let mut uf = UnionFind::new(max);
+        let mut degree = vec![0usize; max];
+        for (e, _) in edges.iter().zip(kept).filter(|(_, &k)| k) {
+            if uf.find(e.a as u32) == uf.find(e.b as u32) {
+                return None;
+            }
+            uf.union(e.a as u32, e.b as u32);
+            degree[e.a] += 1;
+            degree[e.b] += 1;
+        }
+        Some(degree.iter().filter(|&&d| d >= 3).count())
+    };
+    let mut kept = vec![false; edges.len()];
+    tree.iter().for_each(|&i| kept[i] = true);
+    let start = branches(&kept)?;
+    let mut best: Option<(f64, Vec<usize>)> = None;
+    let mut combo: Vec<usize> = (0..drop).collect();
+    loop {
+        let mut kept = vec![true; edges.len()];
+        combo.iter().for_each(|&c| kept[candidates[c]] = false);
+        if branches(&kept).is_some_and(|b| b < start) {
+            let lost: f64 = combo.iter().map(|&c| edges[candidates[c]].strength).sum();
+            if best.as_ref().is_none_or(|(l, _)| lost < *l) {
+                best = Some((lost, combo.clone()));
+            }
+        }
+        if !next_combination(&mut combo, candidates.len()) {
+            break;
+        }
+    }
+    let dropped: Vec<usize> = best?.1.iter().map(|&c| candidates[c]).collect();
+    Some((0..edges.len()).filter(|i| !dropped.contains(i)).collect())
+}
+
+/// The edges on some cycle of the graph of `edges`: those `tree` (a spanning forest of it) left
+/// out, and the tree's edges on the path between the ends of each.
+fn cycle_bones(edges: &[Edge], tree: &[usize]) -> Vec<usize> {
+    let mut around: BTreeMap<usize, Vec<(usize, usize)>> = BTreeMap::new();
+    for &i in tree {
+        around.entry(edges[i].a).or_default().push((edges[i].b, i));
+        around.entry(edges[i].b).or_default().push((edges[i].a, i));
+    }
+    let mut on = vec![false; edges.len()];
+    for (i, e) in edges.iter().enumerate() {
+        if tree.contains(&i) {
+            continue;
+        }
+        on[i] = true;
+        // The tree path from e.a to e.b, by a search that remembers the edge into each node.
+        let mut came: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
+        let mut stack = vec![e.a];
+        came.insert(e.a, (usize::MAX, usize::MAX));
+        while let Some(v) = stack.pop() {
+            for &(u, k) in around.get(&v).into_iter().flatten() {
+                if let std::collections::btree_map::Entry::Vacant(slot) = came.entry(u) {
+                    slot.insert((v, k));
+                    stack.push(u);
+                }
+            }
+        }
+        let mut v = e.b;
+        while let Some(&(from, k)) = came.get(&v) {
+            if from == usize::MAX {
+                break;
+            }
+            on[k] = true;
+            v = from;
+        }
+    }
+    (0..edges.len()).filter(|&i| on[i]).collect()
+}
+
+/// The number of ways to choose `k` of `n`, saturating.
+fn choose(n: usize, k: usize) -> usize {
+    (0..k.min(n)).fold(1usize, |c, i| c.saturating_mul(n - i) / (i + 1))
+}
+
+/// Steps `c` (increasing indices below `n`) to the next combination in lexicographic order;
+/// false after the last.
+fn next_combination(c: &mut [usize], n: usize) -> bool {
+    let k = c.len();
+    let Some(i) = (0..k).rev().find(|&i| c[i] < n - k + i) else {
+        return false;
+    };
+    c[i] += 1;
+    for j in i + 1..k {
+        c[j] = c[j - 1] + 1;
+    }
+    true
 }
 
 /// Joins separate pieces (free-floating shells) to the rest by a bone between their closest
@@ -419,6 +543,7 @@ fn direction_word(d: DVec3) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::acd::Opening;
 
     /// A skeleton of one part: `joints`, with `bones` between them.
     fn skeleton(joints: Vec<DVec3>, bones: Vec<[usize; 2]>) -> Skeleton {
@@ -459,5 +584,64 @@ mod tests {
         );
         let t = joint_tree(&s, 1.0, |_| 1.0);
         assert_eq!(t.positions.len(), 1, "{:?}", t.positions);
+    }
+
+    #[test]
+    fn a_cycle_made_by_a_hand_on_a_hip_is_broken_at_the_contact_not_at_the_wrist() {
+        // Parts: 0 pelvis, 1 chest, 2 arm, 3 hand, 4 hip, 5 and 6 legs. The hand touches the hip
+        // through an opening (0.003) larger than its wrist's (0.001).
+        let at = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+        let parts = [
+            (0, at(0.0, 0.0)),
+            (1, at(0.0, 2.0)),
+            (2, at(1.5, 1.0)),
+            (3, at(1.5, -0.5)),
+        ];
+        let parts = parts
+            .into_iter()
+            .chain([(4, at(0.5, -0.5)), (5, at(0.5, -2.5))]);
+        let parts: Vec<(usize, DVec3)> = parts.chain([(6, at(-0.5, -2.5))]).collect();
+        // (parts joined, centroid, area)
+        let openings = [
+            ([0, 1], at(0.0, 1.0), 0.05),
+            ([1, 2], at(1.0, 2.0), 0.03),
+            ([2, 3], at(1.5, 0.0), 0.001),
+            ([3, 4], at(1.0, -0.5), 0.003),
+            ([4, 0], at(0.3, -0.2), 0.03),
+            ([4, 5], at(0.5, -1.5), 0.03),
+            ([0, 6], at(-0.5, -1.0), 0.03),
+        ];
+        let n = parts.len();
+        let mut s = Skeleton {
+            joints: parts.iter().map(|p| p.1).collect(),
+            kinds: parts.iter().map(|p| NodeKind::Part(p.0)).collect(),
+            parts: (0..n).collect(),
+            ..Default::default()
+        };
+        for (k, &(sides, centroid, area)) in openings.iter().enumerate() {
+            s.joints.push(centroid);
+            s.kinds.push(NodeKind::Opening(k));
+            s.openings.push(Opening {
+                cut: k as u32,
+                components: sides,
+                centroid,
+                area,
+                normal: DVec3::X,
+                loops: Vec::new(),
+            });
+            for part in sides {
+                s.bones.push([part, n + k]);
+                s.bone_parts.push(part);
+            }
+        }
+        let t = joint_tree(&s, 1e-3, |p| if p == 0 { 2.0 } else { 1.0 });
+        // The hand's way to the root runs up its arm, not through the hip.
+        let (hand, hip) = (t.joint_of_node[3], t.joint_of_node[4]);
+        let mut j = hand;
+        while let Some(p) = t.parents[j] {
+            assert_ne!(p, hip, "the hand hangs from the hip");
+            j = p;
+        }
+        assert_eq!(t.positions.len(), s.joints.len());
     }
 }
