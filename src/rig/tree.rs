@@ -186,8 +186,7 @@ fn fewest_branches(nodes: &[usize], edges: &[Edge], tree: &[usize]) -> Option<Ve
     if drop == 0 {
         return None;
     }
-    let candidates = cycle_bones(edges, tree);
-    let candidates: Vec<usize> = candidates
+    let candidates: Vec<usize> = cycle_bones(edges, tree)
         .into_iter()
         .filter(|&i| edges[i].strength.is_finite())
         .collect();
@@ -238,9 +237,11 @@ fn cycle_bones(edges: &[Edge], tree: &[usize]) -> Vec<usize> {
         around.entry(edges[i].a).or_default().push((edges[i].b, i));
         around.entry(edges[i].b).or_default().push((edges[i].a, i));
     }
+    let mut in_tree = vec![false; edges.len()];
+    tree.iter().for_each(|&i| in_tree[i] = true);
     let mut on = vec![false; edges.len()];
     for (i, e) in edges.iter().enumerate() {
-        if tree.contains(&i) {
+        if in_tree[i] {
             continue;
         }
         on[i] = true;
