@@ -341,12 +341,8 @@ mod tests {
             let links = Links::new(c.positions.len(), &edges).unwrap();
             let handles = Handles::new(&links, &edges);
             assert_eq!(handles.len(), 2 * genus);
-            let (lo, hi) = c
-                .positions
-                .iter()
-                .fold((c.positions[0], c.positions[0]), |(lo, hi), &p| {
-                    (lo.min(p), hi.max(p))
-                });
+            let b = crate::mesh::Aabb::around(c.positions.iter().copied()).unwrap();
+            let (lo, hi) = (b.min, b.max);
             for d in cube_directions() {
                 for t in [0.1, 0.3, 0.5, 0.55, 0.8] {
                     let plane = Plane::through(lo.lerp(hi, t), d);

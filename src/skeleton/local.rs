@@ -175,18 +175,21 @@ pub fn axis_points(shape: &ComponentShape, min_link: f64) -> Option<Axis> {
 /// ratio than the hull's surface `hull` (samples, weights) has, so a hull that decides its axis
 /// better keeps it. It points away from the first opening.
 fn clear_direction(points: &[DVec3], hull: (&[DVec3], &[f64])) -> Option<DVec3> {
+    if points.len() < 3 {
+        return None;
+    }
     // The main direction of a covariance, and how many times more the points spread along it
     // than along the second.
-    let main = |(_, cov): (DVec3, DMat3)| {
+    let main = |cov: DMat3| {
         let [d, e, _] = symmetric_eigenvectors(cov);
         (d, d.dot(cov * d) / e.dot(cov * e).max(f64::MIN_POSITIVE))
     };
-    let (d, ratio) = main(weighted_covariance(points, &vec![1.0; points.len()])?);
-    let (_, hull_ratio) = main(weighted_covariance(hull.0, hull.1)?);
-    if points.len() < 3 || ratio < CLEAR_SPREAD.max(hull_ratio) {
+    let (mean, cov) = weighted_covariance(points, &vec![1.0; points.len()])?;
+    let (d, ratio) = main(cov);
+    let (_, hull_ratio) = main(weighted_covariance(hull.0, hull.1)?.1);
+    if ratio < CLEAR_SPREAD.max(hull_ratio) {
         return None;
     }
-    let mean = points.iter().sum::<DVec3>() / points.len() as f64;
     Some(if (points[0] - mean).dot(d) > 0.0 {
         -d
     } else {
@@ -444,12 +447,6 @@ mod tests {
     use crate::acd::component::tests::box_component;
     use crate::mesh::topology::edges;
 
-    /// The distance from `p` to the line through `a` and `b`.
-    fn off_line(p: DVec3, a: DVec3, b: DVec3) -> f64 {
-        let d = (b - a).normalize();
-        (p - a).cross(d).length()
-    }
-
     /// The local skeleton of box `c` with `openings`, by the principal axis, links of `min_link`.
     fn skeleton_of(c: &Component, openings: &[DVec3], min_link: f64) -> LocalSkeleton {
         let e = edges(&c.triangles);
@@ -479,8 +476,12 @@ mod tests {
         assert!(local.nodes.len() > 3, "{:?}", local.nodes);
         // Its own nodes stay near that line (cross-sections of a box clipped unevenly move them a
         // little); along PA they would sit up to a quarter of the box away from it.
+        let between = Line {
+            point: openings[0],
+            direction: (openings[1] - openings[0]).normalize(),
+        };
         for p in &local.nodes {
-            let d = off_line(*p, openings[0], openings[1]);
+            let d = between.distance(*p);
             assert!(d < 0.1, "{p:?} is {d} off the line between the openings");
         }
     }
