@@ -1,9 +1,12 @@
 //! Cleaning the assembled graph of what the order of the cuts, not the shape, put there.
 //!
 //! Spurs: short dead ends of axis points inside one part that the principal-axis rules leave where
-//! a part's axis runs past its openings (a heel behind an ankle, the rim of a pelvis). A dead end is
-//! a spur when its length is less than [`SPUR`] times the part's half-thickness at the joint it
-//! hangs from; dead ends that reach an opening, or are long, are limbs and stay.
+//! a part's axis runs past its openings beside one of them (the rim of a pelvis next to a thigh's
+//! cut). A dead end is a spur when its length is less than [`SPUR`] times the part's half-thickness
+//! at the joint it hangs from and its end lies nearer to one of the part's openings than to that
+//! joint: the limb leaving there serves that region already. Dead ends that reach an opening, are
+//! long, or end away from every opening stay: the last are what §4.1 extends the chain for, the
+//! part's reach beyond its openings (a head on a chest that no cut separated, 0 A.D.'s; a hump).
 //!
 //! Split junctions: where three or more limbs meet one part (a chest), the Appendix A matching
 //! puts their openings on axis points of its own choosing, and a small change of the shape decides
@@ -17,7 +20,8 @@
 use super::{NodeKind, Skeleton};
 use glam::DVec3;
 
-/// A dead end shorter than this many half-thicknesses of its part is a spur.
+/// A dead end shorter than this many half-thicknesses of its part, ending beside an opening, is a
+/// spur.
 pub const SPUR: f64 = 1.5;
 
 impl Skeleton {
@@ -135,11 +139,25 @@ impl Skeleton {
                 .iter()
                 .map(|q| q.distance(self.joints[at]))
                 .fold(f64::INFINITY, f64::min);
-            if length < SPUR * radius {
+            if length < SPUR * radius && self.beside_opening(leaf, at, part) {
                 return Some(chain);
             }
         }
         None
+    }
+
+    /// Whether `leaf` lies nearer to one of `part`'s openings (an opening node joined by a bone of
+    /// the part) than to `at`, the joint its dead end hangs from: it ends where a limb leaves the
+    /// part, whose bone serves that region already.
+    fn beside_opening(&self, leaf: usize, at: usize, part: usize) -> bool {
+        let reach = self.joints[leaf].distance(self.joints[at]);
+        self.bones
+            .iter()
+            .zip(&self.bone_parts)
+            .filter(|&(_, &p)| p == part)
+            .flat_map(|(bone, _)| *bone)
+            .filter(|&v| matches!(self.kinds[v], NodeKind::Opening(_)))
+            .any(|v| self.joints[v].distance(self.joints[leaf]) < reach)
     }
 
     /// Walks from `from` through `first` along degree-2 nodes of `part`: the nodes passed, the node
@@ -210,26 +228,38 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_short_dead_end_goes_and_a_long_one_stays() {
-        // A T: a long stem and a short stub from the crossing node 1, all in part 0, and node 0 an
-        // opening so the stem is a limb.
+    fn a_short_dead_end_beside_an_opening_goes_and_others_stay() {
+        // One part, half as thick as 0.6 at its junction node 1 (the origin): node 0 is an opening
+        // just below it, where a limb leaves; from node 1 run a long dead end (to node 2), a short
+        // one ending beside the opening (node 3, 0.1 from it, 0.32 from node 1) and a short one
+        // ending away from it (node 4, a head on a chest: 0.36 from node 1, 0.58 from the opening).
         let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
         let mut s = Skeleton {
-            joints: vec![p(0.0, -2.0), p(0.0, 0.0), p(2.0, 0.0), p(-0.1, 0.0)],
+            joints: vec![
+                p(0.0, -0.3),
+                p(0.0, 0.0),
+                p(2.0, 0.0),
+                p(0.1, -0.3),
+                p(-0.3, 0.2),
+            ],
             kinds: vec![
                 NodeKind::Opening(0),
                 NodeKind::Part(0),
                 NodeKind::Part(0),
                 NodeKind::Part(0),
+                NodeKind::Part(0),
             ],
-            bones: vec![[0, 1], [1, 2], [1, 3]],
-            bone_parts: vec![0; 3],
+            bones: vec![[0, 1], [1, 2], [1, 3], [1, 4]],
+            bone_parts: vec![0; 4],
             ..Default::default()
         };
         let surface = |_| vec![p(0.0, 0.3), p(0.0, -0.3)];
         s.prune_spurs(surface);
-        assert_eq!(s.joints.len(), 3);
-        assert_eq!(s.bones, vec![[0, 1], [1, 2]]);
+        assert_eq!(
+            s.joints,
+            vec![p(0.0, -0.3), p(0.0, 0.0), p(2.0, 0.0), p(-0.3, 0.2)]
+        );
+        assert_eq!(s.bones, vec![[0, 1], [1, 2], [1, 3]]);
     }
 
     /// A chest: one part whose two branch joints, 0.2 apart, carry an arm each; the neck and the
