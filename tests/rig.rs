@@ -158,6 +158,17 @@ fn posed(model: &Model, rig: &Rig, k: usize, turn: DQuat) -> Vec<DVec3> {
         .collect()
 }
 
+/// How far the vertices of `pts` that `keep` selects moved to `moved`: the least and the most.
+fn moved_range(pts: &[DVec3], moved: &[DVec3], keep: &dyn Fn(&DVec3) -> bool) -> (f64, f64) {
+    pts.iter()
+        .zip(moved)
+        .filter(|(p, _)| keep(p))
+        .map(|(p, q)| p.distance(*q))
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
+            (lo.min(d), hi.max(d))
+        })
+}
+
 #[test]
 fn turning_the_shoulder_moves_that_arm_and_no_other_limb() {
     let (model, rig) = rig_of("stick_figure", &RigOptions::default());
@@ -182,16 +193,7 @@ fn turning_the_shoulder_moves_that_arm_and_no_other_limb() {
         })
         .unwrap();
     let moved = posed(&model, &rig, k, DQuat::from_rotation_z(45f64.to_radians()));
-    // How far the vertices that `keep` selects moved: the least and the most.
-    let moves = |keep: &dyn Fn(&DVec3) -> bool| {
-        pts.iter()
-            .zip(&moved)
-            .filter(|(p, _)| keep(p))
-            .map(|(p, q)| p.distance(*q))
-            .fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
-                (lo.min(d), hi.max(d))
-            })
-    };
+    let moves = |keep: &dyn Fn(&DVec3) -> bool| moved_range(pts, &moved, keep);
     let hand = moves(&|p| p.x > 0.9 * hi.x).0;
     let reach = hi.x - rig.joints[k].translation.x;
     // Every vertex of the hand turns with the arm: a 45° turn moves it by 2·r·sin(22.5°).
@@ -203,6 +205,34 @@ fn turning_the_shoulder_moves_that_arm_and_no_other_limb() {
     let legs = moves(&|p| p.y < lo.y + 0.3 * (hi.y - lo.y)).1;
     assert!(other_arm == 0.0, "the other arm moved by {other_arm}");
     assert!(legs == 0.0, "the legs moved by {legs}");
+}
+
+#[test]
+fn the_head_of_a_character_turns_without_its_arms() {
+    // 0 A.D.'s head is one bone from its chest junction, where the arms leave too (its head and
+    // chest are one part): the joint that carries the top of the head must not carry the hands.
+    let (model, rig) = rig_of("0ad_m_naked", &RigOptions::default());
+    let pts = &model.scene.positions;
+    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let crown = |p: &DVec3| p.y > bbox.max.y - 0.03 * (bbox.max.y - bbox.min.y);
+    let mut votes = vec![0.0; rig.joints.len()];
+    for w in pts
+        .iter()
+        .zip(&rig.weights)
+        .filter(|(p, _)| crown(p))
+        .map(|(_, w)| w)
+    {
+        w.influences()
+            .for_each(|(j, x)| votes[j as usize] += x as f64);
+    }
+    let k = (0..votes.len())
+        .max_by(|&a, &b| votes[a].total_cmp(&votes[b]))
+        .unwrap();
+    let moved = posed(&model, &rig, k, DQuat::from_rotation_x(45f64.to_radians()));
+    let most = |keep: &dyn Fn(&DVec3) -> bool| moved_range(pts, &moved, keep).1;
+    let hands = most(&|p| p.x.abs() > 0.8 * bbox.max.x.max(-bbox.min.x));
+    assert!(most(&crown) > 0.0, "the head did not turn");
+    assert!(hands == 0.0, "turning the head moved a hand by {hands}");
 }
 
 fn validate(file: &Path) {

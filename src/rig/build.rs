@@ -1,6 +1,6 @@
 //! The whole main job in the library: a model → its solid → SSS → joint tree → weights → [`Rig`].
 
-use super::tree::{joint_names, joint_tree, rest_rotations, JointTree};
+use super::tree::{joint_names, joint_tree, rest_rotations, with_branch_tips, JointTree};
 use super::weights::{welded_weights, Binding, WeightOptions};
 use super::{Joint, Rig, VertexWeights, MAX_INFLUENCES};
 use crate::error::{Error, Result};
@@ -103,6 +103,10 @@ pub fn auto_rig_with(
     let decomposition = &result.decomposition;
     let tree = joint_tree(skeleton, opts.min_bone_length * diagonal, |p| {
         decomposition.parts[p].measure.volume
+    });
+    let tree = with_branch_tips(tree, opts.min_bone_length * diagonal, |p| {
+        let c = &decomposition.parts[p].component;
+        (&c.positions[..], &c.triangles[..])
     });
     let binding = Binding {
         solid: &solid,

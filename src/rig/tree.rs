@@ -1,7 +1,9 @@
 //! From a skeleton graph to a joint tree: short bones merged, cycles broken at the weakest link,
 //! separate pieces attached, a root chosen, joints oriented and named.
 
+use crate::mesh::geometry::segment_triangle;
 use crate::mesh::topology::UnionFind;
+use crate::mesh::Aabb;
 use crate::skeleton::{NodeKind, Skeleton};
 use glam::{DQuat, DVec3};
 use std::collections::{BTreeMap, VecDeque};
@@ -54,6 +56,60 @@ pub fn joint_tree(s: &Skeleton, min_bone: f64, part_volume: impl Fn(usize) -> f6
     let adjacency = adjacency(&tree_edges);
     let root = choose_root(s, &nodes, &positions, &adjacency, &part_volume);
     orient(root, &positions, &adjacency, &rep, s.joints.len())
+}
+
+/// Gives a tip to every leaf whose bone leaves a branch joint. Skin weights follow the joint that
+/// starts a bone, so such a branch of one bone (0 A.D.'s head, left on its chest by SSS: the §4.1
+/// chain runs from the arms' junction up into the neck) has no joint of its own: its region turns
+/// with the branch joint, and so with the limbs beside it, and its leaf carries nothing. The tip
+/// is where the line from the branch joint through the leaf leaves the leaf's part (`surface`
+/// gives a part's closed mesh: positions and outward triangles); the leaf then starts a bone and
+/// carries the region beyond it. No tip is made nearer than `min_bone` to the leaf.
+pub fn with_branch_tips<'a>(
+    mut t: JointTree,
+    min_bone: f64,
+    surface: impl Fn(usize) -> (&'a [DVec3], &'a [[u32; 3]]),
+) -> JointTree {
+    let n = t.positions.len();
+    let mut children = vec![0usize; n];
+    t.parents.iter().flatten().for_each(|&p| children[p] += 1);
+    for leaf in (0..n).filter(|&j| children[j] == 0) {
+        let (Some(parent), part) = (t.parents[leaf], t.edge_part[leaf]) else {
+            continue;
+        };
+        if children[parent] < 2 || part == usize::MAX {
+            continue;
+        }
+        let Some(tip) = exit_point(t.positions[parent], t.positions[leaf], surface(part)) else {
+            continue;
+        };
+        if tip.distance(t.positions[leaf]) < min_bone {
+            continue;
+        }
+        t.positions.push(tip);
+        t.parents.push(Some(leaf));
+        t.nodes.push(t.nodes[leaf]);
+        t.bone_parts.push(Vec::new());
+        t.bone_parts[leaf].push(part);
+        t.edge_part.push(part);
+    }
+    t
+}
+
+/// Where the ray from `from` through `at` (inside the closed surface) first leaves it past `at`.
+fn exit_point(
+    from: DVec3,
+    at: DVec3,
+    (positions, triangles): (&[DVec3], &[[u32; 3]]),
+) -> Option<DVec3> {
+    let dir = (at - from).try_normalize()?;
+    let reach = Aabb::around(positions.iter().copied())?.diagonal();
+    let end = at + dir * reach;
+    let u = triangles
+        .iter()
+        .filter_map(|t| segment_triangle(at, end, t.map(|v| positions[v as usize])))
+        .fold(f64::INFINITY, f64::min);
+    u.is_finite().then(|| at.lerp(end, u))
 }
 
 /// Merges nodes joined by bones shorter than `min_bone`, shortest bones first, while the two
@@ -556,6 +612,34 @@ mod tests {
             parts: vec![0],
             openings: Vec::new(),
         }
+    }
+
+    #[test]
+    fn a_branch_of_one_bone_gets_a_tip_and_a_longer_one_does_not() {
+        // A chest, the box [-1, 1] x [-1, 3] x [-1, 1]: from its junction (joint 0) a head of one
+        // bone up to joint 1, and an arm of two bones (joints 2 and 3) along +x.
+        let (positions, triangles) =
+            crate::shapes::cuboid(DVec3::new(-1.0, -1.0, -1.0), DVec3::new(1.0, 3.0, 1.0));
+        let tree = JointTree {
+            positions: vec![DVec3::ZERO, DVec3::Y * 1.5, DVec3::X * 0.5, DVec3::X * 0.9],
+            parents: vec![None, Some(0), Some(0), Some(2)],
+            nodes: vec![0, 1, 2, 3],
+            bone_parts: vec![vec![0], Vec::new(), vec![0], Vec::new()],
+            edge_part: vec![usize::MAX, 0, 0, 0],
+            joint_of_node: vec![0, 1, 2, 3],
+        };
+        let t = with_branch_tips(tree.clone(), 0.1, |_| (&positions[..], &triangles[..]));
+        assert_eq!(t.positions.len(), 5);
+        assert_eq!(t.parents[4], Some(1));
+        assert!(
+            t.positions[4].distance(DVec3::Y * 3.0) < 1e-9,
+            "{}",
+            t.positions[4]
+        );
+        assert_eq!((t.edge_part[4], &t.bone_parts[1]), (0, &vec![0]));
+        // A tip nearer than the minimum bone is not made.
+        let t = with_branch_tips(tree, 2.0, |_| (&positions[..], &triangles[..]));
+        assert_eq!(t.positions.len(), 4);
     }
 
     #[test]
