@@ -1,5 +1,6 @@
 //! From a skeleton graph to a joint tree: short bones merged, cycles broken at the weakest link,
-//! separate pieces attached, a root chosen, joints oriented and named.
+//! separate pieces attached, a root chosen, branches of one bone given a tip, joints oriented and
+//! named.
 
 use crate::mesh::geometry::segment_triangle;
 use crate::mesh::topology::UnionFind;
@@ -16,7 +17,8 @@ pub struct JointTree {
     pub positions: Vec<DVec3>,
     /// Parent of each joint (`None` for the root).
     pub parents: Vec<Option<usize>>,
-    /// For each joint, the skeleton node it came from (a merged joint: its representative).
+    /// For each joint, the skeleton node it came from (a merged joint: its representative; a tip:
+    /// its leaf's).
     pub nodes: Vec<usize>,
     /// For each joint, the parts whose bones it starts (the bone runs to a child).
     pub bone_parts: Vec<Vec<usize>>,

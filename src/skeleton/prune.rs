@@ -229,7 +229,7 @@ mod tests {
 
     #[test]
     fn a_short_dead_end_beside_an_opening_goes_and_others_stay() {
-        // One part, half as thick as 0.6 at its junction node 1 (the origin): node 0 is an opening
+        // One part, 0.3 from its surface at its junction node 1 (the origin): node 0 is an opening
         // just below it, where a limb leaves; from node 1 run a long dead end (to node 2), a short
         // one ending beside the opening (node 3, 0.1 from it, 0.32 from node 1) and a short one
         // ending away from it (node 4, a head on a chest: 0.36 from node 1, 0.58 from the opening).
