@@ -231,7 +231,14 @@ fn the_head_of_a_character_turns_without_its_arms() {
     let moved = posed(&model, &rig, k, DQuat::from_rotation_x(45f64.to_radians()));
     let most = |keep: &dyn Fn(&DVec3) -> bool| moved_range(pts, &moved, keep).1;
     let hands = most(&|p| p.x.abs() > 0.8 * bbox.max.x.max(-bbox.min.x));
-    assert!(most(&crown) > 0.0, "the head did not turn");
+    // Every vertex of the crown turns with the head: at least a third of the 2·r·sin(22.5°) a
+    // vertex at the top would move, turned whole.
+    let full = 2.0 * (bbox.max.y - rig.joints[k].translation.y) * 22.5f64.to_radians().sin();
+    let least = moved_range(pts, &moved, &crown).0;
+    assert!(
+        least > full / 3.0,
+        "the crown moved only {least} (a full turn: {full})"
+    );
     assert!(hands == 0.0, "turning the head moved a hand by {hands}");
 }
 
