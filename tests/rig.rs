@@ -229,8 +229,8 @@ fn the_head_of_a_character_turns_without_its_arms() {
         .max_by(|&a, &b| votes[a].total_cmp(&votes[b]))
         .unwrap();
     let moved = posed(&model, &rig, k, DQuat::from_rotation_x(45f64.to_radians()));
-    let most = |keep: &dyn Fn(&DVec3) -> bool| moved_range(pts, &moved, keep).1;
-    let hands = most(&|p| p.x.abs() > 0.8 * bbox.max.x.max(-bbox.min.x));
+    let hand = |p: &DVec3| p.x.abs() > 0.8 * bbox.max.x.max(-bbox.min.x);
+    let hands = moved_range(pts, &moved, &hand).1;
     // Every vertex of the crown turns with the head: at least a third of the 2·r·sin(22.5°) a
     // vertex at the top would move, turned whole.
     let full = 2.0 * (bbox.max.y - rig.joints[k].translation.y) * 22.5f64.to_radians().sin();

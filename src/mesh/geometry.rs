@@ -27,6 +27,21 @@ pub fn segment_triangle(p: DVec3, q: DVec3, [a, b, c]: [DVec3; 3]) -> Option<f64
     (0.0..=1.0).contains(&t).then_some(t)
 }
 
+/// The first place segment p→q crosses the surface (`positions`, `triangles`), as the parameter
+/// along the segment; `None` if it crosses none. O(triangles).
+pub fn first_crossing(
+    p: DVec3,
+    q: DVec3,
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+) -> Option<f64> {
+    let u = triangles
+        .iter()
+        .filter_map(|t| segment_triangle(p, q, t.map(|v| positions[v as usize])))
+        .fold(f64::INFINITY, f64::min);
+    u.is_finite().then_some(u)
+}
+
 /// The signed volume enclosed by `triangles` (divergence theorem: the sum of the signed volumes of
 /// the tetrahedra joining each triangle to a reference point, here the first vertex, which keeps the
 /// terms small). Positive when the triangles face outwards.

@@ -2,7 +2,7 @@
 //! separate pieces attached, a root chosen, branches of one bone given a tip, joints oriented and
 //! named.
 
-use crate::mesh::geometry::segment_triangle;
+use crate::mesh::geometry::first_crossing;
 use crate::mesh::topology::UnionFind;
 use crate::mesh::Aabb;
 use crate::skeleton::{NodeKind, Skeleton};
@@ -107,11 +107,7 @@ fn exit_point(
     let dir = (at - from).try_normalize()?;
     let reach = Aabb::around(positions.iter().copied())?.diagonal();
     let end = at + dir * reach;
-    let u = triangles
-        .iter()
-        .filter_map(|t| segment_triangle(at, end, t.map(|v| positions[v as usize])))
-        .fold(f64::INFINITY, f64::min);
-    u.is_finite().then(|| at.lerp(end, u))
+    first_crossing(at, end, positions, triangles).map(|u| at.lerp(end, u))
 }
 
 /// Merges nodes joined by bones shorter than `min_bone`, shortest bones first, while the two

@@ -5,7 +5,7 @@ use super::axis::{clip, principal_axis, Line};
 use super::matching::{optimal_matching, MatchWeights};
 use crate::acd::section::{inside, signed_area, Plane, Region, Section};
 use crate::acd::Component;
-use crate::mesh::geometry::{outward_planes, segment_triangle};
+use crate::mesh::geometry::{first_crossing, outward_planes};
 use crate::mesh::pca::{symmetric_eigenvectors, weighted_covariance};
 use crate::mesh::proxy::band::closest_point;
 use crate::mesh::topology::Edges;
@@ -107,15 +107,7 @@ pub fn inside_point(p: DVec3, positions: &[DVec3], triangles: &[[u32; 3]]) -> DV
     let reach = Aabb::around(positions.iter().copied()).map_or(0.0, |b| b.diagonal());
     let start = q + inward * (1e-9 * reach);
     let end = q + inward * reach;
-    let exit = triangles
-        .iter()
-        .filter_map(|t| segment_triangle(start, end, corners(t)))
-        .fold(f64::INFINITY, f64::min);
-    if exit.is_finite() {
-        start.lerp(end, 0.5 * exit)
-    } else {
-        p
-    }
+    first_crossing(start, end, positions, triangles).map_or(p, |exit| start.lerp(end, 0.5 * exit))
 }
 
 /// Centroid method: every opening centroid linked to the component's centroid.
