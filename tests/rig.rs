@@ -242,6 +242,70 @@ fn the_head_of_a_character_turns_without_its_arms() {
     assert!(hands == 0.0, "turning the head moved a hand by {hands}");
 }
 
+#[test]
+fn each_finger_of_the_hand_turns_alone_or_with_the_whole_palm() {
+    // The hand's middle, ring and little fingers once hung from the middle finger's base: turning
+    // it turned all three. A joint that turns two of the four fingers must be the palm's.
+    let (model, rig) = rig_of("webxr_hand_left", &RigOptions::default());
+    let pts = &model.scene.positions;
+    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let wrist = DVec3::new(
+        0.5 * (bbox.min.x + bbox.max.x),
+        bbox.max.y,
+        0.5 * (bbox.min.z + bbox.max.z),
+    );
+    let mut tips = farthest_points(pts, &model.scene.triangles, wrist, 6);
+    assert_eq!(tips.len(), 5, "the hand has five tips: {tips:?}");
+    // The thumb is the shortest reach from the wrist.
+    tips.sort_by(|&a, &b| pts[b].distance(wrist).total_cmp(&pts[a].distance(wrist)));
+    let fingers = &tips[..4];
+    for k in 0..rig.joints.len() {
+        let moved = posed(&model, &rig, k, DQuat::from_rotation_x(45f64.to_radians()));
+        let turned = fingers.iter().filter(|&&v| moved[v] != pts[v]).count();
+        assert!(
+            turned <= 1 || turned == 4,
+            "joint {} turns {turned} of the four fingers",
+            rig.joints[k].name
+        );
+    }
+}
+
+/// The vertices farther from `from` than every vertex within `hops` edges of them on the surface
+/// (vertices at one position counted as one), one per position: the tips of a shape's limbs.
+fn farthest_points(pts: &[DVec3], triangles: &[[u32; 3]], from: DVec3, hops: usize) -> Vec<usize> {
+    let key = |p: DVec3| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+    let mut at = std::collections::HashMap::new();
+    let welded: Vec<usize> = (0..pts.len())
+        .map(|v| *at.entry(key(pts[v])).or_insert(v))
+        .collect();
+    let mut around = vec![Vec::new(); pts.len()];
+    for t in triangles {
+        for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+            let (a, b) = (welded[t[i] as usize], welded[t[j] as usize]);
+            around[a].push(b);
+            around[b].push(a);
+        }
+    }
+    let far = |v: usize| pts[v].distance(from);
+    (0..pts.len())
+        .filter(|&v| welded[v] == v && !around[v].is_empty())
+        .filter(|&v| {
+            let (mut seen, mut ring) = (vec![v], vec![v]);
+            for _ in 0..hops {
+                ring = ring
+                    .iter()
+                    .flat_map(|&u| around[u].iter().copied())
+                    .filter(|u| !seen.contains(u))
+                    .collect();
+                ring.sort_unstable();
+                ring.dedup();
+                seen.extend(&ring);
+            }
+            seen.iter().all(|&u| far(u) <= far(v))
+        })
+        .collect()
+}
+
 fn validate(file: &Path) {
     if let Some(v) = common::validator() {
         v.validate(file).assert_clean(&file.display().to_string());

@@ -136,11 +136,14 @@ impl Decomposition {
 pub const SELF_OPENING: f64 = 0.05;
 
 /// Keeps every opening of a cap that was never cut again, and of the pieces of caps that were cut
-/// again (a later cut through an earlier cap leaves both new parts touching the old neighbour) only
-/// those that join parts not yet joined, largest first: the triangles a re-cut cap would add are
-/// not cycles of the shape. But the cap of a cut that opened a ring (`opened_a_ring`) does close
-/// one, the handle's: its largest piece is kept as if it were whole, so the handle's cycle stays
-/// where the ring was opened, not wherever else the ring's parts happen to touch.
+/// again (a later cut through an earlier cap leaves both new parts touching the old neighbour)
+/// those that join parts the whole caps and the larger pieces have not joined, or that belong to
+/// the maximum spanning forest of all the openings by area. The first rule drops the slivers a
+/// re-cut cap adds beside larger links; the second keeps a piece that is a stronger link than a
+/// whole cap on its cycle (the palm's piece to a finger base that only touches its neighbour at a
+/// web), leaving that cycle for the rig to break at its weakest opening. The cap of a cut that
+/// opened a ring (`opened_a_ring`) closes the handle's cycle: its largest piece is kept as if it
+/// were whole, so the cycle stays where the ring was opened.
 fn keep_tree_of_shared(
     parts: &[usize],
     mut whole: Vec<Opening>,
@@ -150,24 +153,49 @@ fn keep_tree_of_shared(
     shared.sort_by(|a, b| b.area.total_cmp(&a.area));
     // Largest first, so the first piece seen of each cap is its largest.
     let mut seen = std::collections::BTreeSet::new();
-    let (rings, rest): (Vec<Opening>, Vec<Opening>) = shared
+    let (rings, pieces): (Vec<Opening>, Vec<Opening>) = shared
         .into_iter()
         .partition(|o| seen.insert(o.cut) && opened_a_ring(o.cut));
     whole.extend(rings);
     let index = |p: usize| parts.iter().position(|&q| q == p).unwrap_or(0) as u32;
+    let ends = |o: &Opening| [index(o.components[0]), index(o.components[1])];
     let mut uf = topology::UnionFind::new(parts.len());
     for o in &whole {
-        uf.union(index(o.components[0]), index(o.components[1]));
+        joins(&mut uf, ends(o));
     }
-    let mut out = whole;
-    for o in rest {
-        let (a, b) = (index(o.components[0]), index(o.components[1]));
-        if uf.find(a) != uf.find(b) {
-            uf.union(a, b);
-            out.push(o);
+    let mut keep: Vec<bool> = pieces.iter().map(|o| joins(&mut uf, ends(o))).collect();
+    // Whole caps before pieces of equal area (the sort is stable).
+    let mut by_area: Vec<(f64, [u32; 2], Option<usize>)> =
+        whole.iter().map(|o| (o.area, ends(o), None)).collect();
+    by_area.extend(
+        pieces
+            .iter()
+            .enumerate()
+            .map(|(i, o)| (o.area, ends(o), Some(i))),
+    );
+    by_area.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let mut uf = topology::UnionFind::new(parts.len());
+    for (_, e, piece) in by_area {
+        if let (true, Some(i)) = (joins(&mut uf, e), piece) {
+            keep[i] = true;
         }
     }
+    let mut out = whole;
+    out.extend(
+        pieces
+            .into_iter()
+            .zip(keep)
+            .filter(|(_, k)| *k)
+            .map(|(o, _)| o),
+    );
     out
+}
+
+/// Joins `a` and `b` in `uf`; whether they were apart.
+fn joins(uf: &mut topology::UnionFind, [a, b]: [u32; 2]) -> bool {
+    let apart = uf.find(a) != uf.find(b);
+    uf.union(a, b);
+    apart
 }
 
 /// The caps of part `p`, grouped by cut.
@@ -326,5 +354,50 @@ mod tests {
             .any(|t| in_triangle(flat(o.centroid), t.map(flat))));
         assert!(o.centroid.y < 1.0, "{}", o.centroid);
         assert!((o.area - 7.0).abs() < 1e-12);
+    }
+
+    /// An opening of cut `cut` between parts `a` and `b` with area `area` (no polygon).
+    fn link(cut: u32, a: usize, b: usize, area: f64) -> Opening {
+        Opening {
+            cut,
+            components: [a, b],
+            centroid: DVec3::ZERO,
+            area,
+            normal: DVec3::Z,
+            loops: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_re_cut_caps_piece_stays_when_stronger_than_a_whole_cap_on_its_cycle() {
+        // A palm (0) cut from three finger bases, which later cuts split at two webs: the middle
+        // (1) touches the ring (2), the ring the little finger (3). Cut 4's cap is shared by the
+        // three bases; each piece is larger than the webs.
+        let webs = vec![link(7, 1, 2, 0.15), link(8, 2, 3, 0.17)];
+        let pieces = vec![
+            link(4, 0, 1, 0.76),
+            link(4, 0, 2, 0.43),
+            link(4, 0, 3, 0.65),
+        ];
+        let kept = keep_tree_of_shared(&[0, 1, 2, 3], webs, pieces, |_| false);
+        for finger in 1..4 {
+            assert!(
+                kept.iter()
+                    .any(|o| o.cut == 4 && o.components == [0, finger]),
+                "the palm keeps its link to base {finger}"
+            );
+        }
+        assert_eq!(
+            kept.len(),
+            5,
+            "the webs stay too: the rig breaks the cycles"
+        );
+
+        // A sliver of a re-cut cap beside a larger whole cap joining the same parts goes.
+        let whole = vec![link(5, 1, 2, 0.5)];
+        let pieces = vec![link(3, 0, 1, 0.9), link(3, 0, 2, 0.01)];
+        let kept = keep_tree_of_shared(&[0, 1, 2], whole, pieces, |_| false);
+        assert_eq!(kept.len(), 2);
+        assert!(!kept.iter().any(|o| o.components == [0, 2]));
     }
 }
