@@ -158,6 +158,18 @@ fn posed(model: &Model, rig: &Rig, k: usize, turn: DQuat) -> Vec<DVec3> {
         .collect()
 }
 
+/// The joint with the most weight over the vertices of `pts` that `keep` selects.
+fn dominant_joint(pts: &[DVec3], rig: &Rig, keep: &dyn Fn(&DVec3) -> bool) -> usize {
+    let mut votes = vec![0.0; rig.joints.len()];
+    for (_, w) in pts.iter().zip(&rig.weights).filter(|(p, _)| keep(p)) {
+        w.influences()
+            .for_each(|(j, x)| votes[j as usize] += x as f64);
+    }
+    (0..votes.len())
+        .max_by(|&a, &b| votes[a].total_cmp(&votes[b]))
+        .unwrap_or(0)
+}
+
 /// How far the vertices of `pts` that `keep` selects moved to `moved`: the least and the most.
 fn moved_range(pts: &[DVec3], moved: &[DVec3], keep: &dyn Fn(&DVec3) -> bool) -> (f64, f64) {
     pts.iter()
@@ -215,19 +227,7 @@ fn the_head_of_a_character_turns_without_its_arms() {
     let pts = &model.scene.positions;
     let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
     let crown = |p: &DVec3| p.y > bbox.max.y - 0.03 * (bbox.max.y - bbox.min.y);
-    let mut votes = vec![0.0; rig.joints.len()];
-    for w in pts
-        .iter()
-        .zip(&rig.weights)
-        .filter(|(p, _)| crown(p))
-        .map(|(_, w)| w)
-    {
-        w.influences()
-            .for_each(|(j, x)| votes[j as usize] += x as f64);
-    }
-    let k = (0..votes.len())
-        .max_by(|&a, &b| votes[a].total_cmp(&votes[b]))
-        .unwrap();
+    let k = dominant_joint(pts, &rig, &crown);
     let moved = posed(&model, &rig, k, DQuat::from_rotation_x(45f64.to_radians()));
     let hand = |p: &DVec3| p.x.abs() > 0.8 * bbox.max.x.max(-bbox.min.x);
     let hands = moved_range(pts, &moved, &hand).1;
@@ -268,6 +268,49 @@ fn each_finger_of_the_hand_turns_alone_or_with_the_whole_palm() {
             rig.joints[k].name
         );
     }
+}
+
+#[test]
+fn a_hand_resting_on_the_hip_is_skinned_to_its_arm_or_the_hip_not_a_blend() {
+    // BCN's left hand touches its hip; the proxy fuses them and the rig breaks that cycle at the
+    // contact. The skin must not blend across the contact: around the hand, each vertex follows
+    // the arm wholly or not at all.
+    let (model, rig) = rig_of("bcn_epileptic", &RigOptions::default());
+    let pts = &model.scene.positions;
+    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let (lo, hi) = (bbox.min, bbox.max);
+    let near_hand = |p: &DVec3| p.x > 0.6 * hi.x && p.y < lo.y + 0.55 * (hi.y - lo.y);
+    let hand = dominant_joint(pts, &rig, &near_hand);
+    // The arm: the hand's ancestor whose parent is where the arm leaves the body (a branch).
+    let children = |j: usize| rig.joints.iter().filter(|c| c.parent == Some(j)).count();
+    let mut arm = hand;
+    while let Some(p) = rig.joints[arm].parent.filter(|&p| children(p) < 2) {
+        arm = p;
+    }
+    let in_arm = |mut j: usize| loop {
+        if j == arm {
+            break true;
+        }
+        match rig.joints[j].parent {
+            Some(p) => j = p,
+            None => break false,
+        }
+    };
+    let (mut whole, mut blended) = (0, 0);
+    for (_, w) in pts.iter().zip(&rig.weights).filter(|(p, _)| near_hand(p)) {
+        let on_arm: f32 = w
+            .influences()
+            .filter(|&(j, _)| in_arm(j as usize))
+            .map(|(_, x)| x)
+            .sum();
+        if on_arm > 0.99 {
+            whole += 1;
+        } else if on_arm > 0.01 {
+            blended += 1;
+        }
+    }
+    assert!(whole > 100, "only {whole} vertices follow the arm");
+    assert_eq!(blended, 0, "{blended} vertices blend the arm into the hip");
 }
 
 /// The vertices farther from `from` than every vertex within `hops` edges of them on the surface

@@ -27,6 +27,8 @@ pub struct JointTree {
     pub edge_part: Vec<usize>,
     /// For each skeleton node, its joint.
     pub joint_of_node: Vec<usize>,
+    /// The skeleton's openings where a cycle was broken (the tree does not cross them), ascending.
+    pub broken: Vec<usize>,
 }
 
 /// A bone of the skeleton graph after merging: its two ends, its part and its strength (the area
@@ -37,6 +39,8 @@ struct Edge {
     b: usize,
     part: usize,
     strength: f64,
+    /// The opening whose area is the strength.
+    opening: Option<usize>,
 }
 
 /// Builds the joint tree of `s`. Nodes joined by bones shorter than `min_bone` are merged into
@@ -53,11 +57,21 @@ pub fn joint_tree(s: &Skeleton, min_bone: f64, part_volume: impl Fn(usize) -> f6
         v.dedup();
         v
     };
-    let mut tree_edges = spanning_tree(&nodes, &edges);
+    let kept = spanning_tree(&nodes, &edges);
+    let mut broken: Vec<usize> = (0..edges.len())
+        .filter(|i| !kept.contains(i))
+        .filter_map(|i| edges[i].opening)
+        .collect();
+    broken.sort_unstable();
+    broken.dedup();
+    let mut tree_edges: Vec<Edge> = kept.into_iter().map(|i| edges[i]).collect();
     link_pieces(&nodes, &positions, &mut tree_edges);
     let adjacency = adjacency(&tree_edges);
     let root = choose_root(s, &nodes, &positions, &adjacency, &part_volume);
-    orient(root, &positions, &adjacency, &rep, s.joints.len())
+    JointTree {
+        broken,
+        ..orient(root, &positions, &adjacency, &rep, s.joints.len())
+    }
 }
 
 /// Gives a tip to every leaf whose bone leaves a branch joint. Skin weights follow the joint that
@@ -170,9 +184,9 @@ fn length(s: &Skeleton, b: usize) -> f64 {
 
 /// The bones between distinct representatives, with their strengths.
 fn merged_edges(s: &Skeleton, rep: &[usize]) -> Vec<Edge> {
-    let area = |node: usize| match s.kinds[node] {
-        NodeKind::Opening(o) => s.openings.get(o).map_or(f64::INFINITY, |o| o.area),
-        NodeKind::Part(_) => f64::INFINITY,
+    let opening = |node: usize| match s.kinds[node] {
+        NodeKind::Opening(o) => s.openings.get(o).map(|x| (x.area, o)),
+        NodeKind::Part(_) => None,
     };
     let mut out: Vec<Edge> = Vec::new();
     for (i, &[x, y]) in s.bones.iter().enumerate() {
@@ -184,23 +198,27 @@ fn merged_edges(s: &Skeleton, rep: &[usize]) -> Vec<Edge> {
         {
             continue;
         }
+        let weakest = match (opening(x), opening(y)) {
+            (Some(p), Some(q)) => Some(if q.0 < p.0 { q } else { p }),
+            (p, q) => p.or(q),
+        };
         out.push(Edge {
             a,
             b,
             part: s.bone_parts[i],
-            strength: area(x).min(area(y)),
+            strength: weakest.map_or(f64::INFINITY, |w| w.0),
+            opening: weakest.map(|w| w.1),
         });
     }
     out
 }
 
-/// The joint tree's bones: Kruskal's maximum spanning forest by strength (ties by bone order, so
-/// the result is deterministic), in which a cycle loses its weakest bone, unless another spanning
-/// forest has fewer branch joints ([`fewest_branches`]).
-fn spanning_tree(nodes: &[usize], edges: &[Edge]) -> Vec<Edge> {
+/// The joint tree's bones (indices into `edges`): Kruskal's maximum spanning forest by strength
+/// (ties by bone order, so the result is deterministic), in which a cycle loses its weakest bone,
+/// unless another spanning forest has fewer branch joints ([`fewest_branches`]).
+fn spanning_tree(nodes: &[usize], edges: &[Edge]) -> Vec<usize> {
     let kept = kruskal(nodes, edges);
-    let kept = fewest_branches(nodes, edges, &kept).unwrap_or(kept);
-    kept.into_iter().map(|i| edges[i]).collect()
+    fewest_branches(nodes, edges, &kept).unwrap_or(kept)
 }
 
 /// Kruskal's maximum spanning forest of `edges` by strength: the indices of the edges kept.
@@ -377,6 +395,7 @@ fn link_pieces(nodes: &[usize], positions: &[DVec3], edges: &mut Vec<Edge>) {
                 b,
                 part: usize::MAX,
                 strength: 0.0,
+                opening: None,
             });
         }
     }
@@ -625,6 +644,7 @@ mod tests {
             bone_parts: vec![vec![0], Vec::new(), vec![0], Vec::new()],
             edge_part: vec![usize::MAX, 0, 0, 0],
             joint_of_node: vec![0, 1, 2, 3],
+            broken: Vec::new(),
         };
         let t = with_branch_tips(tree.clone(), 0.1, |_| (&positions[..], &triangles[..]));
         assert_eq!(t.positions.len(), 5);
@@ -726,5 +746,7 @@ mod tests {
             j = p;
         }
         assert_eq!(t.positions.len(), s.joints.len());
+        // The weights must not blend across the contact (opening 3): it is listed as broken.
+        assert_eq!(t.broken, vec![3]);
     }
 }

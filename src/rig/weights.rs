@@ -1,6 +1,8 @@
 //! Skin weights from the components: a vertex of component C follows C's bones, and across each
 //! opening the weights blend into the neighbour's over a band proportional to the opening's size,
-//! measured along the surface (so a leg never pulls the other leg, nor a finger the thigh).
+//! measured along the surface (so a leg never pulls the other leg, nor a finger the thigh). No
+//! blend crosses an opening where the joint tree broke a cycle (a hand resting on a hip): the tree
+//! does not link the two sides there, so neither pulls the other.
 
 use super::tree::JointTree;
 use crate::acd::opening::Opening;
@@ -59,7 +61,10 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
         let graph = SurfaceGraph::new(&b.solid.mesh, &labels);
         (0..b.skeleton.openings.len())
             .into_par_iter()
-            .map(|k| opening_distances(&graph, &b.skeleton.openings[k], &labels, bands[k]))
+            .map(|k| match b.tree.broken.binary_search(&k) {
+                Ok(_) => FxHashMap::default(),
+                Err(_) => opening_distances(&graph, &b.skeleton.openings[k], &labels, bands[k]),
+            })
             .collect::<Vec<FxHashMap<u32, f64>>>()
     };
     // A proxy's nearest-surface hierarchy builds on one thread while the floods run on the others;
@@ -88,7 +93,7 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
                 let Some(side) = o.components.iter().position(|&c| c == part) else {
                     continue;
                 };
-                if o.components[0] == o.components[1] {
+                if o.components[0] == o.components[1] || b.tree.broken.binary_search(&k).is_ok() {
                     continue;
                 }
                 let g: f64 = (0..3)
