@@ -349,6 +349,33 @@ fn farthest_points(pts: &[DVec3], triangles: &[[u32; 3]], from: DVec3, hops: usi
         .collect()
 }
 
+#[test]
+fn a_characters_spine_turns_the_body_above_it_not_the_legs() {
+    // The rig hangs from the hips, near the centre of mass: rooted in the middle of 0 A.D.'s
+    // torso, the spine joint below the chest was the first of the legs' chain and turned them.
+    let (model, rig) = rig_of("0ad_m_naked", &RigOptions::default());
+    let pts = &model.scene.positions;
+    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let (lo, hi) = (bbox.min, bbox.max);
+    let height = hi.y - lo.y;
+    let waist = DVec3::new(
+        0.5 * (lo.x + hi.x),
+        lo.y + 0.63 * height,
+        0.5 * (lo.z + hi.z),
+    );
+    let k = (0..rig.joints.len())
+        .min_by(|&a, &b| {
+            let d = |j: usize| rig.joints[j].translation.distance(waist);
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap();
+    let moved = posed(&model, &rig, k, DQuat::from_rotation_x(30f64.to_radians()));
+    let crown = moved_range(pts, &moved, &|p| p.y > hi.y - 0.03 * height).0;
+    let feet = moved_range(pts, &moved, &|p| p.y < lo.y + 0.03 * height).1;
+    assert!(crown > 0.1 * height, "the crown moved only {crown}");
+    assert!(feet == 0.0, "turning the spine moved a foot by {feet}");
+}
+
 fn validate(file: &Path) {
     if let Some(v) = common::validator() {
         v.validate(file).assert_clean(&file.display().to_string());

@@ -103,6 +103,27 @@ pub struct Decomposition {
 }
 
 impl Decomposition {
+    /// The centre of mass (uniform density) of the parts `parts`: their centroids weighted by
+    /// their volumes; their mean position when they have no volume.
+    pub fn centre_of_mass(&self, parts: &[usize]) -> DVec3 {
+        let (mut sum, mut mass) = (DVec3::ZERO, 0.0);
+        for &p in parts {
+            let v = self.parts[p].measure.volume.max(0.0);
+            sum += self.parts[p].component.centroid() * v;
+            mass += v;
+        }
+        if mass > 0.0 {
+            sum / mass
+        } else {
+            let n = parts.len().max(1) as f64;
+            parts
+                .iter()
+                .map(|&p| self.parts[p].component.centroid())
+                .sum::<DVec3>()
+                / n
+        }
+    }
+
     /// A decomposition with one root part per shell of `roots` (closed, oriented components of one
     /// solid whose vertices are numbered together), none cut yet.
     pub fn new(

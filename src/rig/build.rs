@@ -101,9 +101,8 @@ pub fn auto_rig_with(
     on_stage("weighing");
     let skeleton = result.skeleton();
     let decomposition = &result.decomposition;
-    let tree = joint_tree(skeleton, opts.min_bone_length * diagonal, |p| {
-        decomposition.parts[p].measure.volume
-    });
+    let centre = decomposition.centre_of_mass(&skeleton.parts);
+    let tree = joint_tree(skeleton, opts.min_bone_length * diagonal, centre);
     let tree = with_branch_tips(tree, opts.min_bone_length * diagonal, |p| {
         let c = &decomposition.parts[p].component;
         (&c.positions[..], &c.triangles[..])

@@ -46,9 +46,9 @@ struct Edge {
 /// Builds the joint tree of `s`. Nodes joined by bones shorter than `min_bone` are merged into
 /// groups about `min_bone` wide at most (opening centroids keep their place: joints belong where
 /// parts meet); cycles are broken by keeping a maximum spanning tree by strength; separate pieces
-/// are linked at their closest joints; the root is the node of the largest part (by
-/// `part_volume`) nearest the graph's centre.
-pub fn joint_tree(s: &Skeleton, min_bone: f64, part_volume: impl Fn(usize) -> f64) -> JointTree {
+/// are linked at their closest joints; the root is the node nearest `centre`, the solid's centre
+/// of mass ([`choose_root`]).
+pub fn joint_tree(s: &Skeleton, min_bone: f64, centre: DVec3) -> JointTree {
     let (rep, positions) = merge_short(s, min_bone);
     let edges = merged_edges(s, &rep);
     let nodes: Vec<usize> = {
@@ -67,7 +67,7 @@ pub fn joint_tree(s: &Skeleton, min_bone: f64, part_volume: impl Fn(usize) -> f6
     let mut tree_edges: Vec<Edge> = kept.into_iter().map(|i| edges[i]).collect();
     link_pieces(&nodes, &positions, &mut tree_edges);
     let adjacency = adjacency(&tree_edges);
-    let root = choose_root(s, &nodes, &positions, &adjacency, &part_volume);
+    let root = choose_root(&nodes, &positions, centre);
     JointTree {
         broken,
         ..orient(root, &positions, &adjacency, &rep, s.joints.len())
@@ -410,59 +410,17 @@ fn adjacency(edges: &[Edge]) -> BTreeMap<usize, Vec<(usize, usize)>> {
     adj
 }
 
-/// The root: among the nodes of the largest part (by volume), the one whose farthest node along the
-/// tree is nearest (the tree's centre within the torso, for a character).
-fn choose_root(
-    s: &Skeleton,
-    nodes: &[usize],
-    positions: &[DVec3],
-    adj: &BTreeMap<usize, Vec<(usize, usize)>>,
-    part_volume: &impl Fn(usize) -> f64,
-) -> usize {
-    let largest = s
-        .parts
+/// The root: the node nearest `centre` (ties to the first). An animator's rig hangs the limbs
+/// from the hips, near the body's centre of mass, so that turning a spine joint turns the body
+/// above it and not the legs; the graph's own centre (the node least far from every other) lies
+/// in the torso's middle, and rooted there a character's spine ran downward to its legs.
+fn choose_root(nodes: &[usize], positions: &[DVec3], centre: DVec3) -> usize {
+    let off = |n: usize| positions[n].distance(centre);
+    nodes
         .iter()
         .copied()
-        .max_by(|&a, &b| part_volume(a).total_cmp(&part_volume(b)));
-    let in_largest: Vec<usize> = nodes
-        .iter()
-        .copied()
-        .filter(|&n| {
-            adj.get(&n)
-                .is_some_and(|l| l.iter().any(|&(_, p)| Some(p) == largest))
-        })
-        .collect();
-    let pool = if in_largest.is_empty() {
-        nodes.to_vec()
-    } else {
-        in_largest
-    };
-    pool.into_iter()
-        .min_by(|&a, &b| {
-            eccentricity(a, positions, adj)
-                .total_cmp(&eccentricity(b, positions, adj))
-                .then(a.cmp(&b))
-        })
+        .min_by(|&a, &b| off(a).total_cmp(&off(b)).then(a.cmp(&b)))
         .unwrap_or(0)
-}
-
-/// The largest distance along the tree from `from` to any node.
-fn eccentricity(
-    from: usize,
-    positions: &[DVec3],
-    adj: &BTreeMap<usize, Vec<(usize, usize)>>,
-) -> f64 {
-    let mut best: f64 = 0.0;
-    let mut stack = vec![(from, usize::MAX, 0.0)];
-    while let Some((v, parent, d)) = stack.pop() {
-        best = best.max(d);
-        for &(u, _) in adj.get(&v).into_iter().flatten() {
-            if u != parent {
-                stack.push((u, v, d + positions[v].distance(positions[u])));
-            }
-        }
-    }
-    best
 }
 
 /// Numbers the joints breadth-first from the root (parents before children, children in node
@@ -667,7 +625,7 @@ mod tests {
             (0..21).map(|i| DVec3::X * (0.25 * i as f64)).collect(),
             (1..21).map(|i| [i - 1, i]).collect(),
         );
-        let t = joint_tree(&s, 1.0, |_| 1.0);
+        let t = joint_tree(&s, 1.0, DVec3::ZERO);
         assert!(t.positions.len() >= 3, "{:?}", t.positions);
         for (v, &j) in t.joint_of_node.iter().enumerate() {
             assert!(s.joints[v].distance(t.positions[j]) < 1.0, "node {v}");
@@ -685,7 +643,7 @@ mod tests {
             std::iter::once(DVec3::ZERO).chain(around).collect(),
             (1..5).map(|i| [0, i]).collect(),
         );
-        let t = joint_tree(&s, 1.0, |_| 1.0);
+        let t = joint_tree(&s, 1.0, DVec3::ZERO);
         assert_eq!(t.positions.len(), 1, "{:?}", t.positions);
     }
 
@@ -737,7 +695,7 @@ mod tests {
                 s.bone_parts.push(part);
             }
         }
-        let t = joint_tree(&s, 1e-3, |p| if p == 0 { 2.0 } else { 1.0 });
+        let t = joint_tree(&s, 1e-3, DVec3::ZERO);
         // The hand's way to the root runs up its arm, not through the hip.
         let (hand, hip) = (t.joint_of_node[3], t.joint_of_node[4]);
         let mut j = hand;
