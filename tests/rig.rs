@@ -170,6 +170,16 @@ fn dominant_joint(pts: &[DVec3], rig: &Rig, keep: &dyn Fn(&DVec3) -> bool) -> us
         .unwrap_or(0)
 }
 
+/// The first joint of the limb that ends at joint `j`: its ancestor (or itself) whose parent is
+/// a branch joint (two children or more), where the limb leaves the body.
+fn limb_root(rig: &Rig, mut j: usize) -> usize {
+    let children = |p: usize| rig.joints.iter().filter(|c| c.parent == Some(p)).count();
+    while let Some(p) = rig.joints[j].parent.filter(|&p| children(p) < 2) {
+        j = p;
+    }
+    j
+}
+
 /// How far the vertices of `pts` that `keep` selects moved to `moved`: the least and the most.
 fn moved_range(pts: &[DVec3], moved: &[DVec3], keep: &dyn Fn(&DVec3) -> bool) -> (f64, f64) {
     pts.iter()
@@ -281,12 +291,7 @@ fn a_hand_resting_on_the_hip_is_skinned_to_its_arm_or_the_hip_not_a_blend() {
     let (lo, hi) = (bbox.min, bbox.max);
     let near_hand = |p: &DVec3| p.x > 0.6 * hi.x && p.y < lo.y + 0.55 * (hi.y - lo.y);
     let hand = dominant_joint(pts, &rig, &near_hand);
-    // The arm: the hand's ancestor whose parent is where the arm leaves the body (a branch).
-    let children = |j: usize| rig.joints.iter().filter(|c| c.parent == Some(j)).count();
-    let mut arm = hand;
-    while let Some(p) = rig.joints[arm].parent.filter(|&p| children(p) < 2) {
-        arm = p;
-    }
+    let arm = limb_root(&rig, hand);
     let in_arm = |mut j: usize| loop {
         if j == arm {
             break true;
@@ -374,6 +379,43 @@ fn a_characters_spine_turns_the_body_above_it_not_the_legs() {
     let feet = moved_range(pts, &moved, &|p| p.y < lo.y + 0.03 * height).1;
     assert!(crown > 0.1 * height, "the crown moved only {crown}");
     assert!(feet == 0.0, "turning the spine moved a foot by {feet}");
+}
+
+#[test]
+fn each_arm_turns_about_a_joint_of_its_own_beside_the_chest() {
+    // The joint where the arms and the neck meet used to start all their first bones: the skin
+    // from the chest to each shoulder went with it, both sides and the neck at once.
+    let (model, rig) = rig_of("stick_figure", &RigOptions::default());
+    let pts = &model.scene.positions;
+    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let (lo, hi) = (bbox.min, bbox.max);
+    let hand = dominant_joint(pts, &rig, &|p| p.x > 0.9 * hi.x);
+    let arm = limb_root(&rig, hand);
+    let chest = rig.joints[arm]
+        .parent
+        .expect("the arm hangs from the chest");
+    let (at, from) = (rig.joints[arm].translation, rig.joints[chest].translation);
+    let min_bone = RigOptions::default().min_bone_length * bbox.diagonal();
+    assert!(
+        at.distance(from) <= min_bone * (1.0 + 1e-9),
+        "the arm's first joint is {} from the chest's",
+        at.distance(from)
+    );
+    let moved = posed(
+        &model,
+        &rig,
+        arm,
+        DQuat::from_rotation_z(30f64.to_radians()),
+    );
+    let moves = |keep: &dyn Fn(&DVec3) -> bool| moved_range(pts, &moved, keep);
+    // The skin half way from the chest to the hand's joint turns with the arm, and no other limb.
+    let mid = 0.5 * (from.x + rig.joints[hand].translation.x);
+    let upper_arm = moves(&|p| (p.x - mid).abs() < 0.02 * hi.x).0;
+    assert!(upper_arm > 0.0, "the upper arm did not turn");
+    let other_arm = moves(&|p| p.x < 0.5 * lo.x).1;
+    let head = moves(&|p| p.y > hi.y - 0.05 * (hi.y - lo.y)).1;
+    assert!(other_arm == 0.0, "the other arm moved by {other_arm}");
+    assert!(head == 0.0, "the head moved by {head}");
 }
 
 fn validate(file: &Path) {

@@ -1,6 +1,8 @@
 //! The whole main job in the library: a model → its solid → SSS → joint tree → weights → [`Rig`].
 
-use super::tree::{joint_names, joint_tree, rest_rotations, with_branch_tips, JointTree};
+use super::tree::{
+    joint_names, joint_tree, rest_rotations, with_branch_roots, with_branch_tips, JointTree,
+};
 use super::weights::{welded_weights, Binding, WeightOptions};
 use super::{Joint, Rig, VertexWeights, MAX_INFLUENCES};
 use crate::error::{Error, Result};
@@ -107,6 +109,7 @@ pub fn auto_rig_with(
         let c = &decomposition.parts[p].component;
         (&c.positions[..], &c.triangles[..])
     });
+    let tree = with_branch_roots(tree, opts.min_bone_length * diagonal);
     let binding = Binding {
         solid: &solid,
         decomposition,

@@ -1,6 +1,6 @@
 //! From a skeleton graph to a joint tree: short bones merged, cycles broken at the weakest link,
-//! separate pieces attached, a root chosen, branches of one bone given a tip, joints oriented and
-//! named.
+//! separate pieces attached, a root chosen, branches of one bone given a tip, every branch given a
+//! joint of its own, joints oriented and named.
 
 use crate::mesh::geometry::first_crossing;
 use crate::mesh::topology::UnionFind;
@@ -110,6 +110,79 @@ pub fn with_branch_tips<'a>(
         t.edge_part.push(part);
     }
     t
+}
+
+/// Gives every branch leaving a branch joint (two children or more) a joint of its own, `min_bone`
+/// along its first bone (at most half way), which starts that bone: an arm then turns about its
+/// own joint beside the chest (a clavicle), a leg about its own hip, and the spine above the
+/// pelvis about its own, each without the branches beside it. Without them the branch joint
+/// started all those bones, so the region round it (both shoulders and the neck) carried one
+/// joint and turned together. The branch joint keeps its place and starts only the short bones
+/// to the new joints, which carry no weight.
+pub fn with_branch_roots(t: JointTree, min_bone: f64) -> JointTree {
+    let mut out = t.clone();
+    for (j, children) in children_of(&t.parents).iter().enumerate() {
+        if children.len() < 2 {
+            continue;
+        }
+        for &c in children {
+            let k = out.positions.len();
+            let (pj, pc) = (t.positions[j], t.positions[c]);
+            let along = min_bone.min(0.5 * pj.distance(pc));
+            out.positions
+                .push(pj + (pc - pj).normalize_or_zero() * along);
+            out.parents.push(Some(j));
+            out.nodes.push(t.nodes[j]);
+            let part = t.edge_part[c];
+            out.bone_parts.push(if part == usize::MAX {
+                Vec::new()
+            } else {
+                vec![part]
+            });
+            out.edge_part.push(usize::MAX);
+            out.parents[c] = Some(k);
+        }
+        out.bone_parts[j].clear();
+    }
+    renumber(out)
+}
+
+/// The same tree numbered breadth-first from joint 0, so parents come first.
+fn renumber(t: JointTree) -> JointTree {
+    let children = children_of(&t.parents);
+    let mut order = vec![0];
+    let mut i = 0;
+    while i < order.len() {
+        order.extend(children[order[i]].iter().copied());
+        i += 1;
+    }
+    let mut new_of = vec![0; t.positions.len()];
+    for (k, &v) in order.iter().enumerate() {
+        new_of[v] = k;
+    }
+    JointTree {
+        positions: order.iter().map(|&v| t.positions[v]).collect(),
+        parents: order
+            .iter()
+            .map(|&v| t.parents[v].map(|p| new_of[p]))
+            .collect(),
+        nodes: order.iter().map(|&v| t.nodes[v]).collect(),
+        bone_parts: order.iter().map(|&v| t.bone_parts[v].clone()).collect(),
+        edge_part: order.iter().map(|&v| t.edge_part[v]).collect(),
+        joint_of_node: t.joint_of_node.iter().map(|&j| new_of[j]).collect(),
+        broken: t.broken,
+    }
+}
+
+/// The children of each joint, in joint order.
+fn children_of(parents: &[Option<usize>]) -> Vec<Vec<usize>> {
+    let mut children = vec![Vec::new(); parents.len()];
+    for (c, p) in parents.iter().enumerate() {
+        if let Some(p) = *p {
+            children[p].push(c);
+        }
+    }
+    children
 }
 
 /// Where the ray from `from` through `at` (inside the closed surface) first leaves it past `at`.
@@ -468,12 +541,7 @@ fn orient(
 /// parent's turned by the shortest arc, so rolls do not twist along a chain.
 pub fn rest_rotations(t: &JointTree) -> Vec<DQuat> {
     let n = t.positions.len();
-    let mut children = vec![Vec::new(); n];
-    for (j, p) in t.parents.iter().enumerate() {
-        if let Some(p) = *p {
-            children[p].push(j);
-        }
-    }
+    let children = children_of(&t.parents);
     let mut size = vec![1usize; n];
     for j in (0..n).rev() {
         if let Some(p) = t.parents[j] {
@@ -616,6 +684,45 @@ mod tests {
         // A tip nearer than the minimum bone is not made.
         let t = with_branch_tips(tree, 2.0, |_| (&positions[..], &triangles[..]));
         assert_eq!(t.positions.len(), 4);
+    }
+
+    #[test]
+    fn every_branch_of_a_branch_joint_gets_a_joint_of_its_own_beside_it() {
+        // A root with a bone up (part 0) and a chain of two bones along +x (parts 1, 2).
+        let tree = JointTree {
+            positions: vec![DVec3::ZERO, DVec3::Y * 2.0, DVec3::X * 0.6, DVec3::X * 2.0],
+            parents: vec![None, Some(0), Some(0), Some(2)],
+            nodes: vec![0, 1, 2, 3],
+            bone_parts: vec![vec![0, 1], Vec::new(), vec![2], Vec::new()],
+            edge_part: vec![usize::MAX, 0, 1, 2],
+            joint_of_node: vec![0, 1, 2, 3],
+            broken: Vec::new(),
+        };
+        let t = with_branch_roots(tree, 0.5);
+        assert_eq!(t.positions.len(), 6);
+        for (j, p) in t.parents.iter().enumerate() {
+            assert!(p.is_none_or(|p| p < j), "parents come first");
+        }
+        // The root starts only the two new bones, which carry no part.
+        let own: Vec<usize> = (0..6).filter(|&j| t.parents[j] == Some(0)).collect();
+        assert_eq!(own.len(), 2);
+        assert!(t.bone_parts[0].is_empty());
+        let at = |p: DVec3| {
+            (0..6)
+                .find(|&j| t.positions[j].distance(p) < 1e-12)
+                .unwrap()
+        };
+        // min_bone along the bone up; half way along the shorter bone to x = 0.6.
+        let (up, side) = (at(DVec3::Y * 0.5), at(DVec3::X * 0.3));
+        assert!(own.contains(&up) && own.contains(&side));
+        assert_eq!((t.edge_part[up], &t.bone_parts[up]), (usize::MAX, &vec![0]));
+        assert_eq!(
+            (t.edge_part[side], &t.bone_parts[side]),
+            (usize::MAX, &vec![1])
+        );
+        assert_eq!(t.parents[at(DVec3::X * 0.6)], Some(side));
+        assert_eq!(t.parents[at(DVec3::X * 2.0)], Some(at(DVec3::X * 0.6)));
+        assert_eq!(t.joint_of_node[3], at(DVec3::X * 2.0));
     }
 
     #[test]
