@@ -47,10 +47,15 @@ def limb_roots(arm):
 
 def pose(arm, angle):
     """Lowers the arms by `angle` and swings the first leg out by a third of it, in the picture's plane
-    (about Blender's Y, the camera's axis): each limb's first bone turns about its head."""
+    (about Blender's Y, the camera's axis): each limb's first bone turns about its head. Arms and legs
+    are told apart by the line from a limb's first joint to its end."""
     legs = 0
     for bone in limb_roots(arm):
-        d = (bone.tail_local - bone.head_local).normalized()
+        end = bone
+        while end.children:
+            end = end.children[0]
+        # The limb's way from its first joint to its end: its first bone may leave sideways (a hip).
+        d = (end.tail_local - bone.head_local).normalized()
         if abs(d.x) > 0.7:  # an arm held out: turn it down
             turn = math.copysign(angle, d.x)
         elif d.z < -0.7 and legs == 0:  # the first leg: swing it out
