@@ -18,12 +18,13 @@ pub struct JointTree {
     /// Parent of each joint (`None` for the root).
     pub parents: Vec<Option<usize>>,
     /// For each joint, the skeleton node it came from (a merged joint: its representative; a tip:
-    /// its leaf's).
+    /// its leaf's; a branch's own joint: its branch joint's).
     pub nodes: Vec<usize>,
     /// For each joint, the parts whose bones it starts (the bone runs to a child).
     pub bone_parts: Vec<Vec<usize>>,
-    /// For each joint, the part of the bone from its parent to it (`usize::MAX` for the root and
-    /// for bones that link separate pieces).
+    /// For each joint, the part of the bone from its parent to it (`usize::MAX` for the root, for
+    /// bones that link separate pieces and for the short bones to a branch's own joint: no part's
+    /// weights follow those).
     pub edge_part: Vec<usize>,
     /// For each skeleton node, its joint.
     pub joint_of_node: Vec<usize>,
@@ -58,8 +59,10 @@ pub fn joint_tree(s: &Skeleton, min_bone: f64, centre: DVec3) -> JointTree {
         v
     };
     let kept = spanning_tree(&nodes, &edges);
+    let mut in_tree = vec![false; edges.len()];
+    kept.iter().for_each(|&i| in_tree[i] = true);
     let mut broken: Vec<usize> = (0..edges.len())
-        .filter(|i| !kept.contains(i))
+        .filter(|&i| !in_tree[i])
         .filter_map(|i| edges[i].opening)
         .collect();
     broken.sort_unstable();
@@ -147,8 +150,11 @@ pub fn with_branch_roots(t: JointTree, min_bone: f64) -> JointTree {
     renumber(out)
 }
 
-/// The same tree numbered breadth-first from joint 0, so parents come first.
+/// The same tree numbered breadth-first from joint 0, its root, so parents come first.
 fn renumber(t: JointTree) -> JointTree {
+    if t.positions.is_empty() {
+        return t;
+    }
     let children = children_of(&t.parents);
     let mut order = vec![0];
     let mut i = 0;
