@@ -498,3 +498,30 @@ const OTHER_KNOTS: usize = 4;
 const KNOT_SPACING: f64 = 0.1;
 /// Other knots are at least this share as deep as the knot.
 const OTHER_DEPTH: f64 = 0.25;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_centre_of_mass_weighs_the_parts_by_volume() {
+        // A unit cube at the origin and a bar of three cells along x beyond it: (1·0.5 + 3·4.5)/4.
+        let part = |cells: &[[i32; 3]]| {
+            let mesh = crate::shapes::polycube(cells, 1.0).unwrap();
+            Component::from_solid(&mesh).unwrap()
+        };
+        let cube = part(&[[0, 0, 0]]);
+        let bar = part(&[[3, 0, 0], [4, 0, 0], [5, 0, 0]]);
+        let d = Decomposition::new(vec![cube, bar], 6.0, 0).unwrap();
+        let centre = d.centre_of_mass(&[0, 1]);
+        assert!(
+            centre.distance(DVec3::new(3.5, 0.5, 0.5)) < 1e-9,
+            "{centre}"
+        );
+        let bar_alone = d.centre_of_mass(&[1]);
+        assert!(
+            bar_alone.distance(DVec3::new(4.5, 0.5, 0.5)) < 1e-9,
+            "{bar_alone}"
+        );
+    }
+}
