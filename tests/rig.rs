@@ -180,6 +180,19 @@ fn limb_root(rig: &Rig, mut j: usize) -> usize {
     j
 }
 
+/// The bounding box of `pts`.
+fn bounds(pts: &[DVec3]) -> sssrig::mesh::Aabb {
+    sssrig::mesh::Aabb::around(pts.iter().copied()).expect("a sample has vertices")
+}
+
+/// The joint nearest `p` at rest.
+fn nearest_joint(rig: &Rig, p: DVec3) -> usize {
+    let d = |j: usize| rig.joints[j].translation.distance(p);
+    (0..rig.joints.len())
+        .min_by(|&a, &b| d(a).total_cmp(&d(b)))
+        .expect("a rig has joints")
+}
+
 /// How far the vertices of `pts` that `keep` selects moved to `moved`: the least and the most.
 fn moved_range(pts: &[DVec3], moved: &[DVec3], keep: &dyn Fn(&DVec3) -> bool) -> (f64, f64) {
     pts.iter()
@@ -195,7 +208,7 @@ fn moved_range(pts: &[DVec3], moved: &[DVec3], keep: &dyn Fn(&DVec3) -> bool) ->
 fn turning_the_shoulder_moves_that_arm_and_no_other_limb() {
     let (model, rig) = rig_of("stick_figure", &RigOptions::default());
     let pts = &model.scene.positions;
-    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let bbox = bounds(pts);
     let (lo, hi) = (bbox.min, bbox.max);
     // The arms run along ±x at shoulder height; the shoulder joint is the one nearest the point a
     // third of the way out along the left arm.
@@ -208,12 +221,7 @@ fn turning_the_shoulder_moves_that_arm_and_no_other_limb() {
         hand.iter().sum::<f64>() / hand.len() as f64
     };
     let shoulder = DVec3::new(0.3 * hi.x, arm_y, 0.0);
-    let k = (0..rig.joints.len())
-        .min_by(|&a, &b| {
-            let d = |j: usize| rig.joints[j].translation.distance(shoulder);
-            d(a).total_cmp(&d(b))
-        })
-        .unwrap();
+    let k = nearest_joint(&rig, shoulder);
     let moved = posed(&model, &rig, k, DQuat::from_rotation_z(45f64.to_radians()));
     let moves = |keep: &dyn Fn(&DVec3) -> bool| moved_range(pts, &moved, keep);
     let hand = moves(&|p| p.x > 0.9 * hi.x).0;
@@ -235,7 +243,7 @@ fn the_head_of_a_character_turns_without_its_arms() {
     // chest are one part): the joint that carries the top of the head must not carry the hands.
     let (model, rig) = rig_of("0ad_m_naked", &RigOptions::default());
     let pts = &model.scene.positions;
-    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let bbox = bounds(pts);
     let crown = |p: &DVec3| p.y > bbox.max.y - 0.03 * (bbox.max.y - bbox.min.y);
     let k = dominant_joint(pts, &rig, &crown);
     let moved = posed(&model, &rig, k, DQuat::from_rotation_x(45f64.to_radians()));
@@ -258,7 +266,7 @@ fn each_finger_of_the_hand_turns_alone_or_with_the_whole_palm() {
     // it turned all three. A joint that turns two of the four fingers must be the palm's.
     let (model, rig) = rig_of("webxr_hand_left", &RigOptions::default());
     let pts = &model.scene.positions;
-    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let bbox = bounds(pts);
     let wrist = DVec3::new(
         0.5 * (bbox.min.x + bbox.max.x),
         bbox.max.y,
@@ -287,7 +295,7 @@ fn a_hand_resting_on_the_hip_is_skinned_to_its_arm_or_the_hip_not_a_blend() {
     // the arm wholly or not at all.
     let (model, rig) = rig_of("bcn_epileptic", &RigOptions::default());
     let pts = &model.scene.positions;
-    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let bbox = bounds(pts);
     let (lo, hi) = (bbox.min, bbox.max);
     let near_hand = |p: &DVec3| p.x > 0.6 * hi.x && p.y < lo.y + 0.55 * (hi.y - lo.y);
     let hand = dominant_joint(pts, &rig, &near_hand);
@@ -360,7 +368,7 @@ fn a_characters_spine_turns_the_body_above_it_not_the_legs() {
     // torso, the spine joint below the chest was the first of the legs' chain and turned them.
     let (model, rig) = rig_of("0ad_m_naked", &RigOptions::default());
     let pts = &model.scene.positions;
-    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let bbox = bounds(pts);
     let (lo, hi) = (bbox.min, bbox.max);
     let height = hi.y - lo.y;
     let waist = DVec3::new(
@@ -368,12 +376,7 @@ fn a_characters_spine_turns_the_body_above_it_not_the_legs() {
         lo.y + 0.63 * height,
         0.5 * (lo.z + hi.z),
     );
-    let k = (0..rig.joints.len())
-        .min_by(|&a, &b| {
-            let d = |j: usize| rig.joints[j].translation.distance(waist);
-            d(a).total_cmp(&d(b))
-        })
-        .unwrap();
+    let k = nearest_joint(&rig, waist);
     let moved = posed(&model, &rig, k, DQuat::from_rotation_x(30f64.to_radians()));
     let crown = moved_range(pts, &moved, &|p| p.y > hi.y - 0.03 * height).0;
     let feet = moved_range(pts, &moved, &|p| p.y < lo.y + 0.03 * height).1;
@@ -387,7 +390,7 @@ fn each_arm_turns_about_a_joint_of_its_own_beside_the_chest() {
     // from the chest to each shoulder went with it, both sides and the neck at once.
     let (model, rig) = rig_of("stick_figure", &RigOptions::default());
     let pts = &model.scene.positions;
-    let bbox = sssrig::mesh::Aabb::around(pts.iter().copied()).unwrap();
+    let bbox = bounds(pts);
     let (lo, hi) = (bbox.min, bbox.max);
     let hand = dominant_joint(pts, &rig, &|p| p.x > 0.9 * hi.x);
     let arm = limb_root(&rig, hand);

@@ -103,13 +103,14 @@ pub fn auto_rig_with(
     on_stage("weighing");
     let skeleton = result.skeleton();
     let decomposition = &result.decomposition;
+    let min_bone = opts.min_bone_length * diagonal;
     let centre = decomposition.centre_of_mass(&skeleton.parts);
-    let tree = joint_tree(skeleton, opts.min_bone_length * diagonal, centre);
-    let tree = with_branch_tips(tree, opts.min_bone_length * diagonal, |p| {
+    let tree = joint_tree(skeleton, min_bone, centre);
+    let tree = with_branch_tips(tree, min_bone, |p| {
         let c = &decomposition.parts[p].component;
         (&c.positions[..], &c.triangles[..])
     });
-    let tree = with_branch_roots(tree, opts.min_bone_length * diagonal);
+    let tree = with_branch_roots(tree, min_bone);
     let binding = Binding {
         solid: &solid,
         decomposition,

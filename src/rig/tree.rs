@@ -89,10 +89,8 @@ pub fn with_branch_tips<'a>(
     min_bone: f64,
     surface: impl Fn(usize) -> (&'a [DVec3], &'a [[u32; 3]]),
 ) -> JointTree {
-    let n = t.positions.len();
-    let mut children = vec![0usize; n];
-    t.parents.iter().flatten().for_each(|&p| children[p] += 1);
-    for leaf in (0..n).filter(|&j| children[j] == 0) {
+    let children: Vec<usize> = children_of(&t.parents).iter().map(Vec::len).collect();
+    for leaf in (0..children.len()).filter(|&j| children[j] == 0) {
         let (Some(parent), part) = (t.parents[leaf], t.edge_part[leaf]) else {
             continue;
         };
@@ -122,32 +120,30 @@ pub fn with_branch_tips<'a>(
 /// started all those bones, so the region round it (both shoulders and the neck) carried one
 /// joint and turned together. The branch joint keeps its place and starts only the short bones
 /// to the new joints, which carry no weight.
-pub fn with_branch_roots(t: JointTree, min_bone: f64) -> JointTree {
-    let mut out = t.clone();
+pub fn with_branch_roots(mut t: JointTree, min_bone: f64) -> JointTree {
     for (j, children) in children_of(&t.parents).iter().enumerate() {
         if children.len() < 2 {
             continue;
         }
         for &c in children {
-            let k = out.positions.len();
+            let k = t.positions.len();
             let (pj, pc) = (t.positions[j], t.positions[c]);
             let along = min_bone.min(0.5 * pj.distance(pc));
-            out.positions
-                .push(pj + (pc - pj).normalize_or_zero() * along);
-            out.parents.push(Some(j));
-            out.nodes.push(t.nodes[j]);
+            t.positions.push(pj + (pc - pj).normalize_or_zero() * along);
+            t.parents.push(Some(j));
+            t.nodes.push(t.nodes[j]);
             let part = t.edge_part[c];
-            out.bone_parts.push(if part == usize::MAX {
+            t.bone_parts.push(if part == usize::MAX {
                 Vec::new()
             } else {
                 vec![part]
             });
-            out.edge_part.push(usize::MAX);
-            out.parents[c] = Some(k);
+            t.edge_part.push(usize::MAX);
+            t.parents[c] = Some(k);
         }
-        out.bone_parts[j].clear();
+        t.bone_parts[j].clear();
     }
-    renumber(out)
+    renumber(t)
 }
 
 /// The same tree numbered breadth-first from joint 0, its root, so parents come first.
@@ -583,10 +579,7 @@ pub fn rest_rotations(t: &JointTree) -> Vec<DQuat> {
 /// `up_1`, `up_2`, `up.left_1`… Repeated labels get `a`, `b`… so every name is unique.
 pub fn joint_names(t: &JointTree) -> Vec<String> {
     let n = t.positions.len();
-    let mut child_count = vec![0usize; n];
-    for p in t.parents.iter().flatten() {
-        child_count[*p] += 1;
-    }
+    let child_count: Vec<usize> = children_of(&t.parents).iter().map(Vec::len).collect();
     let mut chain = vec![String::new(); n];
     let mut step = vec![0usize; n];
     let mut names = vec![String::new(); n];

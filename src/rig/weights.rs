@@ -57,13 +57,19 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
         .iter()
         .map(|o| opts.band * (o.area / std::f64::consts::PI).sqrt())
         .collect();
+    // Where the joint tree crosses each opening; no blend (and no flood) where it broke a cycle.
+    let mut crossed = vec![true; b.skeleton.openings.len()];
+    b.tree.broken.iter().for_each(|&k| crossed[k] = false);
     let floods = || {
         let graph = SurfaceGraph::new(&b.solid.mesh, &labels);
         (0..b.skeleton.openings.len())
             .into_par_iter()
-            .map(|k| match b.tree.broken.binary_search(&k) {
-                Ok(_) => FxHashMap::default(),
-                Err(_) => opening_distances(&graph, &b.skeleton.openings[k], &labels, bands[k]),
+            .map(|k| {
+                if crossed[k] {
+                    opening_distances(&graph, &b.skeleton.openings[k], &labels, bands[k])
+                } else {
+                    FxHashMap::default()
+                }
             })
             .collect::<Vec<FxHashMap<u32, f64>>>()
     };
@@ -93,7 +99,7 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
                 let Some(side) = o.components.iter().position(|&c| c == part) else {
                     continue;
                 };
-                if o.components[0] == o.components[1] || b.tree.broken.binary_search(&k).is_ok() {
+                if o.components[0] == o.components[1] || !crossed[k] {
                     continue;
                 }
                 let g: f64 = (0..3)
