@@ -289,6 +289,34 @@ fn each_finger_of_the_hand_turns_alone_or_with_the_whole_palm() {
 }
 
 #[test]
+fn a_hand_cut_off_at_its_wrist_turns_about_its_wrist() {
+    // The hand's mesh ends in a flat cap at the wrist, where it was cut off an arm. A hand is
+    // rooted there (WebXR's hand joints are): turning the root turns the hand about its wrist, and
+    // the wrist stays put. Rooted at its centre of mass, in the palm, the wrist swung round it.
+    let (model, rig) = rig_of("webxr_hand_left", &RigOptions::default());
+    let pts = &model.scene.positions;
+    let bbox = bounds(pts);
+    let (lo, hi) = (bbox.min, bbox.max);
+    let root = (0..rig.joints.len())
+        .find(|&j| rig.joints[j].parent.is_none())
+        .expect("a root");
+    let moved = posed(
+        &model,
+        &rig,
+        root,
+        DQuat::from_rotation_x(45f64.to_radians()),
+    );
+    let at_wrist = |p: &DVec3| p.y > hi.y - 0.05 * (hi.y - lo.y);
+    let (_, wrist_moved) = moved_range(pts, &moved, &at_wrist);
+    let (_, tips_moved) = moved_range(pts, &moved, &|p: &DVec3| p.y < lo.y + 0.05 * (hi.y - lo.y));
+    // about the wrist's centre its rim moves by its radius's worth, the fingertips by the hand's
+    assert!(
+        wrist_moved < 0.25 * tips_moved,
+        "the wrist moved {wrist_moved}, the fingertips {tips_moved}"
+    );
+}
+
+#[test]
 fn a_hand_resting_on_the_hip_is_skinned_to_its_arm_or_the_hip_not_a_blend() {
     // BCN's left hand touches its hip; the proxy fuses them and the rig breaks that cycle at the
     // contact. The skin must not blend across the contact: around the hand, each vertex follows

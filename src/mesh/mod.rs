@@ -11,6 +11,7 @@ pub mod nearest;
 pub mod pca;
 pub mod perturb;
 pub mod proxy;
+pub mod stump;
 pub mod topology;
 pub mod weld;
 pub mod winding;

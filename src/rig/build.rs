@@ -6,6 +6,7 @@ use super::tree::{
 use super::weights::{welded_weights, Binding, WeightOptions};
 use super::{Joint, Rig, VertexWeights, MAX_INFLUENCES};
 use crate::error::{Error, Result};
+use crate::mesh::stump::stump;
 use crate::mesh::UNUSED;
 use crate::solid::{solid, Solid, SolidOptions};
 use crate::sss::{sss, SssOptions, SssResult};
@@ -49,6 +50,9 @@ pub struct RigReport {
     pub seconds: Vec<(String, f64)>,
     /// How the solid was made.
     pub solid: String,
+    /// Where the root was put: beside the `stump` (the flat cut of an asset cut off a larger
+    /// body, [`stump`]) or nearest the `centre of mass`.
+    pub root: String,
     /// Final components.
     pub components: usize,
     /// Joints in the rig.
@@ -104,8 +108,14 @@ pub fn auto_rig_with(
     let skeleton = result.skeleton();
     let decomposition = &result.decomposition;
     let min_bone = opts.min_bone_length * diagonal;
-    let centre = decomposition.centre_of_mass(&skeleton.parts);
-    let tree = joint_tree(skeleton, min_bone, centre);
+    let (root_near, root) = match stump(&model.mesh) {
+        Some(cut) => (cut.centroid, "stump"),
+        None => (
+            decomposition.centre_of_mass(&skeleton.parts),
+            "centre of mass",
+        ),
+    };
+    let tree = joint_tree(skeleton, min_bone, root_near);
     let tree = with_branch_tips(tree, min_bone, |p| {
         let c = &decomposition.parts[p].component;
         (&c.positions[..], &c.triangles[..])
@@ -121,6 +131,7 @@ pub fn auto_rig_with(
     let rig = assemble(model, &tree, &welded, opts.max_influences)?;
     lap("weights", &mut report);
     report.solid = format!("{:?}", solid.kind);
+    report.root = root.into();
     report.components = skeleton.parts.len();
     report.joints = rig.joints.len();
     report.leaves = rig.children().iter().filter(|c| c.is_empty()).count();
