@@ -14,8 +14,9 @@ use rayon::prelude::*;
 /// this many degrees; a sharper edge is a crease.
 pub const CREASE_DEGREES: f64 = 40.0;
 
-/// A region is flat when its area vector is at least this fraction of its area (|Σ aₜ nₜ| / Σ aₜ;
-/// 1 for a plane, 0.97 allows about 14° of doming).
+/// A region is flat when its area vector is at least this fraction of its area (|Σ aₜ nₜ| / Σ aₜ:
+/// 1 for a plane; 0.97 is a ridge of two halves tilted 14° each way, or a spherical cap 20° round
+/// at its rim).
 pub const FLATNESS: f64 = 0.97;
 
 /// A stump covers at least this fraction of the surface's area.

@@ -47,9 +47,10 @@ struct Edge {
 /// Builds the joint tree of `s`. Nodes joined by bones shorter than `min_bone` are merged into
 /// groups about `min_bone` wide at most (opening centroids keep their place: joints belong where
 /// parts meet); cycles are broken by keeping a maximum spanning tree by strength; separate pieces
-/// are linked at their closest joints; the root is the node nearest `centre`, the solid's centre
-/// of mass ([`choose_root`]).
-pub fn joint_tree(s: &Skeleton, min_bone: f64, centre: DVec3) -> JointTree {
+/// are linked at their closest joints; the root is the node nearest `root_near` ([`choose_root`]):
+/// the solid's centre of mass, or the stump of an asset cut off a larger body
+/// ([`crate::mesh::stump`]).
+pub fn joint_tree(s: &Skeleton, min_bone: f64, root_near: DVec3) -> JointTree {
     let (rep, positions) = merge_short(s, min_bone);
     let edges = merged_edges(s, &rep);
     let nodes: Vec<usize> = {
@@ -70,7 +71,7 @@ pub fn joint_tree(s: &Skeleton, min_bone: f64, centre: DVec3) -> JointTree {
     let mut tree_edges: Vec<Edge> = kept.into_iter().map(|i| edges[i]).collect();
     link_pieces(&nodes, &positions, &mut tree_edges);
     let adjacency = adjacency(&tree_edges);
-    let root = choose_root(&nodes, &positions, centre);
+    let root = choose_root(&nodes, &positions, root_near);
     JointTree {
         broken,
         ..orient(root, &positions, &adjacency, &rep, s.joints.len())
@@ -488,7 +489,8 @@ fn adjacency(edges: &[Edge]) -> BTreeMap<usize, Vec<(usize, usize)>> {
 /// The root: the node nearest `centre` (ties to the first). An animator's rig hangs the limbs
 /// from the hips, near the body's centre of mass, so that turning a spine joint turns the body
 /// above it and not the legs; the graph's own centre (the node least far from every other) lies
-/// in the torso's middle, and rooted there a character's spine ran downward to its legs.
+/// in the torso's middle, and rooted there a character's spine ran downward to its legs. A hand
+/// cut off at its wrist is rooted at the wrist instead (`centre` is then the cut's centroid).
 fn choose_root(nodes: &[usize], positions: &[DVec3], centre: DVec3) -> usize {
     let off = |n: usize| positions[n].distance(centre);
     nodes
