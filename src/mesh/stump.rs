@@ -127,7 +127,10 @@ pub fn stump(mesh: &Mesh) -> Option<FlatRegion> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::perturb::mapped;
     use crate::shapes::{cuboid, icosphere};
+    use glam::{DAffine3, DQuat};
+    use proptest::prelude::*;
 
     /// The solid of revolution about +Y of `profile` ((radius, height) from bottom to top, a zero
     /// radius closing that end in one vertex), with 24 vertices to a ring, outward.
@@ -223,5 +226,36 @@ mod tests {
         let m = Mesh::new(positions, vec![[0, 2, 1], [0, 3, 2]]).unwrap();
         assert!(flat_regions(&m).is_empty());
         assert!(stump(&m).is_none());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        /// The stump of a turned, scaled and moved finger (scales from a thousandth to a
+        /// thousand) is the finger's stump turned, scaled and moved.
+        #[test]
+        fn the_stump_follows_a_turn_a_scale_and_a_move(
+            axis in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0),
+            angle in -3.1f64..3.1,
+            log_scale in -3.0f64..3.0,
+            shift in (-100.0f64..100.0, -100.0f64..100.0, -100.0f64..100.0),
+        ) {
+            let axis = DVec3::new(axis.0, axis.1, axis.2);
+            prop_assume!(axis.length() > 0.1);
+            let turn = DQuat::from_axis_angle(axis.normalize(), angle);
+            let scale = 10f64.powf(log_scale);
+            let motion = DAffine3::from_scale_rotation_translation(
+                DVec3::splat(scale),
+                turn,
+                DVec3::new(shift.0, shift.1, shift.2),
+            );
+            let moved = mapped(&finger(None), |p| motion.transform_point3(p)).unwrap();
+            let s = stump(&moved).expect("the moved cut is a stump");
+            let expected = motion.transform_point3(DVec3::ZERO);
+            let size = scale + expected.length();
+            prop_assert!(s.centroid.distance(expected) < 1e-9 * size, "{s:?}");
+            prop_assert!(s.normal.dot(turn * DVec3::NEG_Y) > 1.0 - 1e-9, "{s:?}");
+            let disc = 12.0 * (std::f64::consts::TAU / 24.0).sin();
+            prop_assert!((s.area / (scale * scale) - disc).abs() < 1e-6, "{s:?}");
+        }
     }
 }
