@@ -5,7 +5,8 @@ posed, with its bones drawn through the see-through skin (Workbench, headless).
       --zip ADDON.zip --binary target/release/sssrig --sample samples/NAME.glb --out docs/blender_autorig.png
 
 The pose is for a T-posed character facing the camera: the arms come down by --angle degrees and one
-leg swings out by a third of that (each limb turned at the first bone off a branching joint).
+leg swings out by a third of that (a leg turned at the first bone off a branching joint, its hip; an
+arm at the next, its shoulder: the first bone of an arm is its clavicle, from the chest).
 """
 import argparse
 import math
@@ -47,8 +48,9 @@ def limb_roots(arm):
 
 def pose(arm, angle):
     """Lowers the arms by `angle` and swings the first leg out by a third of it, in the picture's plane
-    (about Blender's Y, the camera's axis): each limb's first bone turns about its head. Arms and legs
-    are told apart by the line from a limb's first joint to its end."""
+    (about Blender's Y, the camera's axis): a leg's first bone turns about its head, an arm's second
+    (the shoulder; the first runs from the chest, a clavicle). Arms and legs are told apart by the
+    line from a limb's first joint to its end."""
     legs = 0
     for bone in limb_roots(arm):
         end = bone
@@ -56,8 +58,9 @@ def pose(arm, angle):
             end = end.children[0]
         # The limb's way from its first joint to its end: its first bone may leave sideways (a hip).
         d = (end.tail_local - bone.head_local).normalized()
-        if abs(d.x) > 0.7:  # an arm held out: turn it down
+        if abs(d.x) > 0.7:  # an arm held out: turn it down at the shoulder
             turn = math.copysign(angle, d.x)
+            bone = bone.children[0]
         elif d.z < -0.7 and legs == 0:  # the first leg: swing it out
             legs += 1
             turn = -math.copysign(angle / 3, bone.head_local.x)
