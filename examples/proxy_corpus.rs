@@ -34,6 +34,7 @@ fn main() -> anyhow::Result<()> {
     let opts = ProxyOptions {
         resolution: env("PROXY_RESOLUTION", defaults.resolution),
         close: env("PROXY_CLOSE", defaults.close),
+        ..defaults
     };
     let synthetic = std::env::var("PROXY_SYNTHETIC").map_or(true, |v| v != "0");
     println!(

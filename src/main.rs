@@ -127,6 +127,25 @@ struct SssArgs {
     /// ask for it still run).
     #[arg(long, hide = true, conflicts_with = "no_denoise")]
     denoise: bool,
+    /// Shift the voxel lattice of the proxy (the closed stand-in made for open or messy meshes) by
+    /// these fractions of a voxel along its three axes (the mesh's principal axes), each in 0..=1.
+    /// Parts about a voxel thick or apart come out differently for different placements, and so
+    /// can the rig.
+    #[arg(long, value_parser = parse_offset, default_value = "0,0,0")]
+    lattice_offset: [f64; 3],
+}
+
+/// Three comma-separated numbers in 0..=1.
+fn parse_offset(s: &str) -> Result<[f64; 3], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("{e}"))?;
+    match v[..] {
+        [x, y, z] if v.iter().all(|o| (0.0..=1.0).contains(o)) => Ok([x, y, z]),
+        _ => Err("expected three numbers in 0..=1, as X,Y,Z".into()),
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -163,9 +182,14 @@ impl SssArgs {
     }
 
     fn solid_options(&self) -> sssrig::solid::SolidOptions {
+        let defaults = sssrig::solid::SolidOptions::default();
         sssrig::solid::SolidOptions {
             denoise: (!self.no_denoise).then(Default::default),
-            ..Default::default()
+            proxy: sssrig::mesh::proxy::ProxyOptions {
+                offset: self.lattice_offset,
+                ..defaults.proxy
+            },
+            ..defaults
         }
     }
 }

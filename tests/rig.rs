@@ -550,3 +550,47 @@ fn the_same_input_gives_the_same_bytes_whatever_the_threads() {
     assert!(outs[0] == outs[1], "all threads and one differ");
     assert!(outs[0] == outs[2], "all threads and three differ");
 }
+
+#[test]
+fn the_proxy_lattice_can_be_placed_elsewhere_and_a_bad_placement_is_refused() {
+    let dir = common::tempdir();
+    let input = samples().join("frankie.glb");
+    let (input, at) = (input.to_str().unwrap(), |f: &str| dir.path().join(f));
+    let here = at("default.glb");
+    run_ok(&["rig", input, "-o", here.to_str().unwrap()]);
+    let moved = at("moved.glb");
+    let report = at("moved.json");
+    run_ok(&[
+        "rig",
+        input,
+        "-o",
+        moved.to_str().unwrap(),
+        "--lattice-offset",
+        "0.5,0.25,0.75",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    validate(&moved);
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
+    assert!(report["solid"].as_str().unwrap().starts_with("Proxy"));
+    // Another placement gives another proxy, so another rig.
+    assert_ne!(
+        std::fs::read(&here).unwrap(),
+        std::fs::read(&moved).unwrap()
+    );
+    for bad in ["1.5,0,0", "0,0", "a,b,c", "-0.1,0,0"] {
+        let out_file = at("bad.glb");
+        let out = sssrig(&[
+            "rig",
+            input,
+            "-o",
+            out_file.to_str().unwrap(),
+            &format!("--lattice-offset={bad}"),
+        ]);
+        assert!(!out.status.success(), "{bad} was taken");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--lattice-offset"), "{bad}: {err}");
+        assert!(!out_file.exists(), "{bad}: an output was written");
+    }
+}

@@ -78,7 +78,7 @@ const PROBE_DEPTH: f64 = 1.0;
 /// an interior. Since fills are kept only where they seal an interior, a wider closing does not web
 /// fingers or glue limbs, but each cap sags deeper into its hole (by up to `close` voxels) and the
 /// lattice grows by the padding.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProxyOptions {
     /// Voxels along the longest side of the input's bounding box (at least 2, at most 2048, and the
     /// padded lattice at most [`MAX_LATTICE`] nodes).
@@ -86,6 +86,11 @@ pub struct ProxyOptions {
     /// Voxels of morphological closing: holes up to about `2 · (close + 0.87)` voxels wide that lead
     /// into an interior are sealed.
     pub close: usize,
+    /// The lattice's placement: a shift of every node along the input's three axes, in voxels
+    /// (each in 0..=1; 0 puts the nodes half a voxel off the bounding box's sides). Parts about a voxel
+    /// thick, or closer than a voxel to each other, come out differently for different
+    /// placements; the quality table is measured over several (README, "Lattice placement").
+    pub offset: [f64; 3],
 }
 
 impl Default for ProxyOptions {
@@ -93,6 +98,7 @@ impl Default for ProxyOptions {
         ProxyOptions {
             resolution: 96,
             close: 2,
+            offset: [0.0; 3],
         }
     }
 }
@@ -123,11 +129,15 @@ pub fn watertight_proxy(mesh: &Mesh, opts: &ProxyOptions) -> Result<Mesh> {
 /// The lattice over `bbox` with `resolution` voxels along its longest side and `close + 3` voxels
 /// of padding on every side, so the border is far from the surface and its closing. Nodes sit half
 /// a voxel off the box's sides, so the flat sides common in real and test meshes do not pass
-/// exactly through nodes.
+/// exactly through nodes, then move by `opts.offset` voxels.
 fn lattice_around(bbox: &Aabb, opts: &ProxyOptions) -> Result<Lattice> {
-    if !(2..=2048).contains(&opts.resolution) || opts.close > opts.resolution {
+    if !(2..=2048).contains(&opts.resolution)
+        || opts.close > opts.resolution
+        || !opts.offset.iter().all(|o| (0.0..=1.0).contains(o))
+    {
         return Err(Error::InvalidInput(format!(
-            "proxy resolution must be in 2..=2048 and close at most the resolution, got {opts:?}"
+            "proxy resolution must be in 2..=2048, close at most the resolution and the lattice \
+             offsets in 0..=1, got {opts:?}"
         )));
     }
     let size = bbox.max - bbox.min;
@@ -146,7 +156,7 @@ fn lattice_around(bbox: &Aabb, opts: &ProxyOptions) -> Result<Lattice> {
         )));
     }
     Ok(Lattice {
-        origin: bbox.min - DVec3::splat((pad as f64 + 0.5) * h),
+        origin: bbox.min + (DVec3::from(opts.offset) - DVec3::splat(pad as f64 + 0.5)) * h,
         h,
         dims,
     })
@@ -413,7 +423,15 @@ mod tests {
 
     /// The proxy, checked closed, manifold and outward; returns it with (shells, genus, volume).
     fn proxy(mesh: &Mesh, resolution: usize, close: usize) -> (Mesh, usize, u32, f64) {
-        let p = watertight_proxy(mesh, &ProxyOptions { resolution, close }).unwrap();
+        let p = watertight_proxy(
+            mesh,
+            &ProxyOptions {
+                resolution,
+                close,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         p.validate().unwrap();
         let f = p.facts();
         assert!(
@@ -492,6 +510,36 @@ mod tests {
     }
 
     #[test]
+    fn a_sphere_is_followed_at_every_placement_of_the_lattice() {
+        let sphere = shapes::icosphere(1.0, 4).unwrap();
+        let h = 2.0 / 48.0;
+        let mut seen: Vec<Vec<DVec3>> = Vec::new();
+        for offset in [[0.0; 3], [0.5; 3], [0.25, 0.75, 0.1], [1.0, 0.0, 0.6]] {
+            let opts = ProxyOptions {
+                resolution: 48,
+                offset,
+                ..Default::default()
+            };
+            let p = watertight_proxy(&sphere, &opts).unwrap();
+            let f = p.facts();
+            assert_eq!((f.shells, f.genus), (1, Some(0)), "offset {offset:?}");
+            let worst = p
+                .positions()
+                .iter()
+                .map(|q| (q.length() - 1.0).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst < 0.4 * h,
+                "offset {offset:?}: worst {} voxels",
+                worst / h
+            );
+            // The lattice moved: its iso-surface's vertices are not those of another placement.
+            assert!(!seen.iter().any(|s| s.as_slice() == p.positions()));
+            seen.push(p.positions().to_vec());
+        }
+    }
+
+    #[test]
     fn an_open_sheet_becomes_a_thin_slab() {
         let sheet = without(&shapes::cube(), |t| !t.iter().all(|p| p.y > 0.49));
         let (p, shells, genus, _) = proxy(&sheet, 32, 2);
@@ -507,7 +555,25 @@ mod tests {
     fn bad_options_and_zero_size_are_errors() {
         let c = shapes::cube();
         for (resolution, close) in [(0, 0), (1, 0), (5000, 0), (8, 9), (1024, 0)] {
-            assert!(watertight_proxy(&c, &ProxyOptions { resolution, close }).is_err());
+            assert!(watertight_proxy(
+                &c,
+                &ProxyOptions {
+                    resolution,
+                    close,
+                    ..Default::default()
+                }
+            )
+            .is_err());
+        }
+        for offset in [[-0.1, 0.0, 0.0], [0.0, 1.5, 0.0], [0.0, 0.0, f64::NAN]] {
+            let opts = ProxyOptions {
+                offset,
+                ..Default::default()
+            };
+            assert!(matches!(
+                watertight_proxy(&c, &opts),
+                Err(Error::InvalidInput(_))
+            ));
         }
         let dot = Mesh::new(vec![DVec3::ONE; 3], vec![[0, 1, 2]]).unwrap();
         assert!(matches!(
@@ -588,18 +654,20 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(32))]
         /// Any triangle soup (crossing, open, degenerate, duplicated) gives a closed, manifold,
-        /// outward proxy or a clean error, never a panic.
+        /// outward proxy or a clean error, never a panic, wherever the lattice is placed.
         #[test]
         fn any_soup_gives_a_closed_manifold(
             corners in proptest::collection::vec((-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), 3..60),
             resolution in 4usize..24,
             close in 0usize..4,
+            offset in (0.0..=1.0f64, 0.0..=1.0f64, 0.0..=1.0f64),
         ) {
             let p: Vec<DVec3> = corners.iter().map(|&c| DVec3::from(c)).collect();
             let t: Vec<[u32; 3]> =
                 (0..p.len() as u32 / 3).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
             let Ok(soup) = Mesh::new(p, t) else { return Ok(()) };
-            match watertight_proxy(&soup, &ProxyOptions { resolution, close }) {
+            let offset = [offset.0, offset.1, offset.2];
+            match watertight_proxy(&soup, &ProxyOptions { resolution, close, offset }) {
                 Ok(proxy) => {
                     proxy.validate().unwrap();
                     let f = proxy.facts();
@@ -636,42 +704,6 @@ mod tests {
             prop_assert_eq!((shells2, genus2), (shells, genus));
             let ratio = v / (v0 * scale.powi(3));
             prop_assert!((ratio - 1.0).abs() < 0.03, "volume ratio {}", ratio);
-        }
-    }
-}
-#[cfg(test)]
-mod debug {
-    use super::*;
-    #[test]
-    fn dump_open_box_shells() {
-        let c = crate::shapes::cube();
-        let t = (0..12)
-            .filter(|&t| !c.corners(t).iter().all(|p| p.y > 0.49))
-            .map(|t| c.triangles()[t])
-            .collect();
-        let m = Mesh::new(c.positions().to_vec(), t).unwrap();
-        let p = watertight_proxy(
-            &m,
-            &ProxyOptions {
-                resolution: 16,
-                close: 16,
-            },
-        )
-        .unwrap();
-        let e = p.edges();
-        let (lab, n) = crate::mesh::topology::shells(p.triangles(), &e);
-        for s in 0..n {
-            let pts: Vec<DVec3> = (0..p.triangles().len())
-                .filter(|&t| lab[t] == s as u32)
-                .map(|t| p.corners(t)[0])
-                .collect();
-            let c = pts.iter().copied().sum::<DVec3>() / pts.len() as f64;
-            println!(
-                "shell {s}: {} tris around {:?} (voxels {:?})",
-                pts.len(),
-                c,
-                (c + DVec3::splat(0.5)) * 16.0
-            );
         }
     }
 }
