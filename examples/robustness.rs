@@ -7,6 +7,8 @@
 //! - **pose**: a copy with every joint of a skin turned about a random axis by up to ±15° (uniform),
 //!   the mesh moved by linear blend skinning;
 //! - **motion**: a copy rotated about a random axis, scaled by 0.5 to 2 and moved;
+//! - **placement**: the same mesh with the proxy's lattice moved by a random fraction of a voxel
+//!   along each axis (`--lattice-offset`; a mesh that needs no proxy does not change);
 //!
 //! each made with several seeds, and the share of runs with D_O² = 0.
 //!
@@ -175,10 +177,18 @@ enum Kind {
     NoiseUnfiltered,
     Pose,
     Motion,
+    /// The same mesh, the proxy's lattice moved by a fraction of a voxel.
+    Placement,
 }
 
 impl Kind {
-    const ALL: [Kind; 4] = [Kind::Noise, Kind::NoiseUnfiltered, Kind::Pose, Kind::Motion];
+    const ALL: [Kind; 5] = [
+        Kind::Noise,
+        Kind::NoiseUnfiltered,
+        Kind::Pose,
+        Kind::Motion,
+        Kind::Placement,
+    ];
 
     fn name(self) -> &'static str {
         match self {
@@ -186,6 +196,7 @@ impl Kind {
             Kind::NoiseUnfiltered => "the same noise, --no-denoise",
             Kind::Pose => "posed ±15° per joint",
             Kind::Motion => "rotated and scaled",
+            Kind::Placement => "the proxy's lattice moved",
         }
     }
 }
@@ -234,7 +245,7 @@ impl Row {
 fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
     let model = Model::load(&m.file)?;
     let original = skeleton(&model.mesh)?;
-    let unfiltered = skeleton_with(&model.mesh, false)?;
+    let unfiltered = skeleton_with(&model.mesh, false, [0.0; 3])?;
     // The posed copies are made from the artist's file when there is one, and compared with the
     // skeleton of that file in its bind pose (the same mesh as the unrigged one, to float rounding).
     let (posing, skin, posed_with) = match &m.artist {
@@ -273,6 +284,7 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
         };
         for seed in 1..=seeds {
             let mut rng = Lcg(seed);
+            let mut offset = [0.0; 3];
             let (base, copied) = match copy {
                 Kind::Noise => (
                     &original,
@@ -284,11 +296,15 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
                 ),
                 Kind::Pose => (&pose_original, skin.posed(&posing, &mut rng)),
                 Kind::Motion => (&original, moved(&model.mesh, diagonal, &mut rng)),
+                Kind::Placement => {
+                    offset = [0; 3].map(|_| 0.5 + 0.5 * rng.next_signed());
+                    (&original, Ok(model.mesh.clone()))
+                }
             };
             if let (Kind::Pose, Ok(c)) = (copy, &copied) {
                 moves.push(mean_move(&posing.mesh, c) / diagonal);
             }
-            match copied.and_then(|c| skeleton_with(&c, copy != Kind::NoiseUnfiltered)) {
+            match copied.and_then(|c| skeleton_with(&c, copy != Kind::NoiseUnfiltered, offset)) {
                 Ok(s) => {
                     let d = distances(base, &s);
                     row.d.push((d.d_o, d.d_o2));
@@ -311,16 +327,18 @@ fn rows(m: &ModelFile, seeds: u64) -> anyhow::Result<Vec<Row>> {
 
 /// SSS's skeleton of `mesh` with the default options (as `sssrig skeleton` makes it).
 fn skeleton(mesh: &Mesh) -> sssrig::Result<Skeleton> {
-    skeleton_with(mesh, true)
+    skeleton_with(mesh, true, [0.0; 3])
 }
 
 /// The same, with the surface filter as the defaults have it if `filtered`, else off
-/// (`sssrig skeleton --no-denoise`).
-fn skeleton_with(mesh: &Mesh, filtered: bool) -> sssrig::Result<Skeleton> {
+/// (`sssrig skeleton --no-denoise`), and the proxy's lattice moved by `offset` voxels
+/// (`--lattice-offset`).
+fn skeleton_with(mesh: &Mesh, filtered: bool, offset: [f64; 3]) -> sssrig::Result<Skeleton> {
     let mut opts = sssrig::solid::SolidOptions::default();
     if !filtered {
         opts.denoise = None;
     }
+    opts.proxy.offset = offset;
     let solid = sssrig::solid::solid(mesh, &opts)?;
     let decomposition = solid.decomposition(mesh.size())?;
     let result = sssrig::sss::sss(decomposition, &Default::default())?;
