@@ -4,9 +4,10 @@
 A proxy (the closed stand-in sssrig makes for an open or messy mesh) is built on a voxel lattice
 whose placement against the mesh is arbitrary; parts about a voxel thick or apart come out
 differently for different placements, and so can the rig. This rigs every character of
-../shared/corpus/unrigged/ with `--lattice-offset` at the default placement and at K - 1 others (K = 16 unless told)
-(the R3 low-discrepancy sequence, so they spread evenly over the voxel), scores each with
-../shared/tools/score.py, and prints per character the default run, the median and the range.
+../shared/corpus/unrigged/ with `--lattice-offset` at the default placement and at K - 1 others
+(K = 16 unless told; the R3 low-discrepancy sequence, so they spread evenly over the voxel),
+scores each with ../shared/tools/score.py, and prints per character the default run, the median
+and the range, and the medians of those over the characters.
 
     python3 scripts/placement_quality.py [--placements K] [--out DIR] [-- extra sssrig rig options]
 

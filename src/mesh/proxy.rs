@@ -69,7 +69,7 @@ const REACH_SLACK: f64 = 1.75;
 /// outer side of a solid's skin from an open sheet.
 const PROBE_DEPTH: f64 = 1.0;
 
-/// The resolution and closing of [`watertight_proxy`].
+/// The resolution, closing and lattice placement of [`watertight_proxy`].
 ///
 /// Defaults: `resolution` 96 and `close` 2. At 96 voxels along the longest side a 1.8 m character
 /// gets 1.9 cm voxels: limbs are several voxels thick, fingers about one, and the proxy of a 100k
@@ -87,9 +87,10 @@ pub struct ProxyOptions {
     /// into an interior are sealed.
     pub close: usize,
     /// The lattice's placement: a shift of every node along the input's three axes, in voxels
-    /// (each in 0..=1; 0 puts the nodes half a voxel off the bounding box's sides). Parts about a voxel
-    /// thick, or closer than a voxel to each other, come out differently for different
-    /// placements; the quality table is measured over several (README, "Lattice placement").
+    /// (each in 0..=1; 0 puts the nodes half a voxel off the bounding box's sides). Parts about a
+    /// voxel thick, or closer than a voxel to each other, come out differently for different
+    /// placements; the README's quality table is also measured over several ("Over lattice
+    /// placements").
     pub offset: [f64; 3],
 }
 
