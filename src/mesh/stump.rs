@@ -60,19 +60,14 @@ fn regions_and_area(mesh: &Mesh) -> (Vec<FlatRegion>, f64) {
     let cos_crease = CREASE_DEGREES.to_radians().cos();
     let mut uf = UnionFind::new(n);
     let mut open = vec![false; n];
-    let mut first_of_edge = vec![u32::MAX; edges.edges.len()];
     for (t, sides) in edges.triangle_edges.iter().enumerate() {
         for &e in sides {
-            let e = e as usize;
-            if edges.edges[e].triangles != 2 {
+            let edge = &edges.edges[e as usize];
+            let u = edge.first_triangle as usize;
+            if edge.triangles != 2 {
                 open[t] = true;
-            } else if first_of_edge[e] == u32::MAX {
-                first_of_edge[e] = t as u32;
-            } else {
-                let u = first_of_edge[e] as usize;
-                if vectors[t].dot(vectors[u]) >= cos_crease * areas[t] * areas[u] {
-                    uf.union(t as u32, u as u32);
-                }
+            } else if u != t && vectors[t].dot(vectors[u]) >= cos_crease * areas[t] * areas[u] {
+                uf.union(t as u32, u as u32);
             }
         }
     }
