@@ -319,12 +319,20 @@ fn kruskal(nodes: &[usize], edges: &[Edge]) -> Vec<usize> {
     kept
 }
 
+/// How much stronger than the weakest bone of its detour a bone [`fewest_branches`] drops may be
+/// (in opening area; 4 is twice the radius). A hand fused to a hip makes a contact opening a few
+/// times its wrist's (the bison's beard fused to its chest: 2.6 times); where more was dropped,
+/// the tree hung a chest from a hip through an arm (BCN at some lattice placements: 7 to 65
+/// times), breaking the spine to save a branch joint.
+const MAX_DETOUR: f64 = 4.0;
+
 /// The most ways of dropping bones from cycles that [`fewest_branches`] tries.
 const MAX_DROPS: usize = 20_000;
 
 /// Among the spanning forests that drop as many breakable bones (openings) on cycles as `tree`
 /// does and have fewer branch joints (three bones or more) than it, the one that drops the least
-/// strength (then the first in bone order). A cycle of the skeleton is a handle of the solid, and
+/// strength (then the first in bone order), provided no bone it drops is more than [`MAX_DETOUR`]
+/// times as strong as the weakest bone of the path that replaces it. A cycle of the skeleton is a handle of the solid, and
 /// where the proxy made one by fusing a hand to a hip, the contact's opening can be larger than
 /// the wrist's: the strongest tree then hangs the hand from the hip, a branch joint more than the
 /// arm ending in its hand. `None` when no forest has fewer branch joints, or when there are more
@@ -365,7 +373,10 @@ fn fewest_branches(nodes: &[usize], edges: &[Edge], tree: &[usize]) -> Option<Ve
         combo.iter().for_each(|&c| kept[candidates[c]] = false);
         if branches(&kept).is_some_and(|b| b < start) {
             let lost: f64 = combo.iter().map(|&c| edges[candidates[c]].strength).sum();
-            if best.as_ref().is_none_or(|(l, _)| lost < *l) {
+            let dropped: Vec<usize> = combo.iter().map(|&c| candidates[c]).collect();
+            if best.as_ref().is_none_or(|(l, _)| lost < *l)
+                && detours_within_reach(edges, &kept, &dropped)
+            {
                 best = Some((lost, combo.clone()));
             }
         }
@@ -380,41 +391,63 @@ fn fewest_branches(nodes: &[usize], edges: &[Edge], tree: &[usize]) -> Option<Ve
 /// The edges on some cycle of the graph of `edges`: those `tree` (a spanning forest of it) left
 /// out, and the tree's edges on the path between the ends of each.
 fn cycle_bones(edges: &[Edge], tree: &[usize]) -> Vec<usize> {
-    let mut around: BTreeMap<usize, Vec<(usize, usize)>> = BTreeMap::new();
-    for &i in tree {
-        around.entry(edges[i].a).or_default().push((edges[i].b, i));
-        around.entry(edges[i].b).or_default().push((edges[i].a, i));
-    }
+    let around = around(edges, tree.iter().copied());
     let mut in_tree = vec![false; edges.len()];
     tree.iter().for_each(|&i| in_tree[i] = true);
     let mut on = vec![false; edges.len()];
-    for (i, e) in edges.iter().enumerate() {
-        if in_tree[i] {
-            continue;
-        }
+    for (i, e) in edges.iter().enumerate().filter(|&(i, _)| !in_tree[i]) {
         on[i] = true;
-        // The tree path from e.a to e.b, by a search that remembers the edge into each node.
-        let mut came: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
-        let mut stack = vec![e.a];
-        came.insert(e.a, (usize::MAX, usize::MAX));
-        while let Some(v) = stack.pop() {
-            for &(u, k) in around.get(&v).into_iter().flatten() {
-                if let std::collections::btree_map::Entry::Vacant(slot) = came.entry(u) {
-                    slot.insert((v, k));
-                    stack.push(u);
-                }
-            }
-        }
-        let mut v = e.b;
-        while let Some(&(from, k)) = came.get(&v) {
-            if from == usize::MAX {
-                break;
-            }
-            on[k] = true;
-            v = from;
-        }
+        tree_path(&around, e.a, e.b).for_each(|k| on[k] = true);
     }
     (0..edges.len()).filter(|&i| on[i]).collect()
+}
+
+/// The edges of a forest by node: each node's neighbours, with the edge to each.
+fn around(edges: &[Edge], forest: impl Iterator<Item = usize>) -> Around {
+    let mut around = Around::new();
+    for i in forest {
+        around.entry(edges[i].a).or_default().push((edges[i].b, i));
+        around.entry(edges[i].b).or_default().push((edges[i].a, i));
+    }
+    around
+}
+
+/// A forest's edges by node ([`around`]).
+type Around = BTreeMap<usize, Vec<(usize, usize)>>;
+
+/// The edges on the forest's path from `from` to `to` (none when they are not joined), by a search
+/// that remembers the edge into each node.
+fn tree_path(around: &Around, from: usize, to: usize) -> impl Iterator<Item = usize> + '_ {
+    let mut came: BTreeMap<usize, (usize, usize)> = BTreeMap::new();
+    let mut stack = vec![from];
+    came.insert(from, (usize::MAX, usize::MAX));
+    while let Some(v) = stack.pop() {
+        for &(u, k) in around.get(&v).into_iter().flatten() {
+            if let std::collections::btree_map::Entry::Vacant(slot) = came.entry(u) {
+                slot.insert((v, k));
+                stack.push(u);
+            }
+        }
+    }
+    let mut v = came.contains_key(&to).then_some(to);
+    std::iter::from_fn(move || {
+        let (from, k) = *came.get(&v?)?;
+        v = (from != usize::MAX).then_some(from);
+        v.map(|_| k)
+    })
+}
+
+/// Whether every bone `dropped` from the forest `kept` is at most [`MAX_DETOUR`] times as strong
+/// as the weakest bone of the path that joins its ends in `kept` (the detour the tree takes
+/// instead of it).
+fn detours_within_reach(edges: &[Edge], kept: &[bool], dropped: &[usize]) -> bool {
+    let around = around(edges, (0..edges.len()).filter(|&i| kept[i]));
+    dropped.iter().all(|&d| {
+        let weakest = tree_path(&around, edges[d].a, edges[d].b)
+            .map(|k| edges[k].strength)
+            .fold(f64::INFINITY, f64::min);
+        edges[d].strength <= MAX_DETOUR * weakest
+    })
 }
 
 /// The number of ways to choose `k` of `n`, saturating.
@@ -755,10 +788,10 @@ mod tests {
         assert_eq!(t.positions.len(), 1, "{:?}", t.positions);
     }
 
-    #[test]
-    fn a_cycle_made_by_a_hand_on_a_hip_is_broken_at_the_contact_not_at_the_wrist() {
-        // Parts: 0 pelvis, 1 chest, 2 arm, 3 hand, 4 hip, 5 and 6 legs. The hand touches the hip
-        // through an opening (0.003) larger than its wrist's (0.001).
+    /// A figure whose hand touches its hip. Parts: 0 pelvis, 1 chest, 2 arm, 3 hand, 4 hip, 5 and
+    /// 6 legs; openings (numbered as listed) between chest and pelvis (0.05), chest and arm
+    /// (0.03), the wrist (0.001), the contact of hand and hip (`contact`), and three of 0.03.
+    fn hand_on_hip(contact: f64) -> Skeleton {
         let at = |x: f64, y: f64| DVec3::new(x, y, 0.0);
         let parts = [
             (0, at(0.0, 0.0)),
@@ -775,7 +808,7 @@ mod tests {
             ([0, 1], at(0.0, 1.0), 0.05),
             ([1, 2], at(1.0, 2.0), 0.03),
             ([2, 3], at(1.5, 0.0), 0.001),
-            ([3, 4], at(1.0, -0.5), 0.003),
+            ([3, 4], at(1.0, -0.5), contact),
             ([4, 0], at(0.3, -0.2), 0.03),
             ([4, 5], at(0.5, -1.5), 0.03),
             ([0, 6], at(-0.5, -1.0), 0.03),
@@ -803,6 +836,13 @@ mod tests {
                 s.bone_parts.push(part);
             }
         }
+        s
+    }
+
+    #[test]
+    fn a_cycle_made_by_a_hand_on_a_hip_is_broken_at_the_contact_not_at_the_wrist() {
+        // The contact (0.003) is larger than the wrist (0.001).
+        let s = hand_on_hip(0.003);
         let t = joint_tree(&s, 1e-3, DVec3::ZERO);
         // The hand's way to the root runs up its arm, not through the hip.
         let (hand, hip) = (t.joint_of_node[3], t.joint_of_node[4]);
@@ -814,5 +854,23 @@ mod tests {
         assert_eq!(t.positions.len(), s.joints.len());
         // The weights must not blend across the contact (opening 3): it is listed as broken.
         assert_eq!(t.broken, vec![3]);
+    }
+
+    #[test]
+    fn a_torso_or_a_hip_is_not_dropped_to_save_a_branch_joint() {
+        // A contact wider than the torso (0.06): dropping the torso (0.05) or the hip's opening to
+        // the pelvis (0.03) instead of the wrist (0.001) saves branch joints, but hangs the chest
+        // or a leg from the hand.
+        let s = hand_on_hip(0.06);
+        let t = joint_tree(&s, 1e-3, DVec3::ZERO);
+        let hand = t.joint_of_node[3];
+        for part in [1, 4] {
+            let mut j = t.joint_of_node[part];
+            while let Some(p) = t.parents[j] {
+                assert_ne!(p, hand, "part {part} hangs from the hand");
+                j = p;
+            }
+        }
+        assert_eq!(t.broken, vec![2], "the wrist is broken");
     }
 }
