@@ -3,12 +3,11 @@
 
 use crate::acd::component::{Component, SURFACE};
 use crate::acd::measure::Measure;
+use crate::mesh::geodesic::EdgeGraph;
 use crate::mesh::geometry::segment_triangle;
 use crate::mesh::topology;
 use crate::skeleton::local::LocalSkeleton;
 use glam::DVec3;
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 /// Which error measure SSS uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -98,67 +97,22 @@ pub fn centeredness(c: &Component, s: &LocalSkeleton) -> f64 {
 /// vertex farthest from the centroid when the component has no opening.
 pub fn geodesic_from_openings(c: &Component) -> Vec<f64> {
     let n = c.positions.len();
-    let mut dist = vec![f64::INFINITY; n];
-    let mut heap = BinaryHeap::new();
-    let seed = |v: usize, dist: &mut Vec<f64>, heap: &mut BinaryHeap<Entry>| {
-        dist[v] = 0.0;
-        heap.push(Entry(0.0, v));
-    };
-    for (t, &tag) in c.tags.iter().enumerate() {
-        if tag != SURFACE {
-            c.triangles[t]
-                .iter()
-                .for_each(|&v| seed(v as usize, &mut dist, &mut heap));
-        }
-    }
-    if heap.is_empty() {
+    let mut seeds: Vec<usize> = (0..c.triangles.len())
+        .filter(|&t| c.tags[t] != SURFACE)
+        .flat_map(|t| c.triangles[t].map(|v| v as usize))
+        .collect();
+    if seeds.is_empty() {
         let centre = c.positions.iter().copied().sum::<DVec3>() / n.max(1) as f64;
         let far = (0..n).max_by(|&a, &b| {
             c.positions[a]
                 .distance(centre)
                 .total_cmp(&c.positions[b].distance(centre))
         });
-        if let Some(v) = far {
-            seed(v, &mut dist, &mut heap);
-        }
+        seeds.extend(far);
     }
-    let edges = topology::edges(&c.triangles);
-    let mut adjacency = vec![Vec::new(); n];
-    for e in &edges.edges {
-        let w = c.positions[e.a as usize].distance(c.positions[e.b as usize]);
-        adjacency[e.a as usize].push((e.b as usize, w));
-        adjacency[e.b as usize].push((e.a as usize, w));
-    }
-    while let Some(Entry(d, v)) = heap.pop() {
-        if d > dist[v] {
-            continue;
-        }
-        for &(u, w) in &adjacency[v] {
-            if d + w < dist[u] {
-                dist[u] = d + w;
-                heap.push(Entry(d + w, u));
-            }
-        }
-    }
-    dist
-}
-
-/// A min-heap entry (distance, vertex).
-#[derive(PartialEq)]
-struct Entry(f64, usize);
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
+    EdgeGraph::new(&c.positions, &topology::edges(&c.triangles))
+        .distances(seeds, None)
+        .distance
 }
 
 /// The connected components of the iso-contour {dist = level} on the surface, each as its

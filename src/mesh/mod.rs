@@ -5,6 +5,7 @@
 
 pub mod decimate;
 pub mod denoise;
+pub mod geodesic;
 pub mod geometry;
 pub mod isosurface;
 pub mod nearest;
