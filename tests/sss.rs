@@ -342,3 +342,49 @@ fn options_out_of_range_are_refused() {
         assert!(e.to_string().contains("finite"), "{e}");
     }
 }
+
+/// The area of the cut that split part `p` (one side of its caps), if it was split.
+fn cut_area(d: &sssrig::acd::Decomposition, p: usize) -> Option<f64> {
+    let cut = d.parts[p].cut.as_ref()?;
+    let both: f64 = (d.parts[p].children.iter().map(|&c| &d.parts[c].component))
+        .flat_map(|c| {
+            (c.triangles.iter().zip(&c.tags))
+                .filter(|(_, tag)| cut.openings.contains(tag))
+                .map(|(t, _)| {
+                    let [a, b, e] = t.map(|v| c.positions[v as usize]);
+                    0.5 * (b - a).cross(e - a).length()
+                })
+        })
+        .sum();
+    Some(both / 2.0)
+}
+
+#[test]
+fn an_opened_ring_is_cut_across_not_down_the_body() {
+    // At these lattice placements BCN's proxy fuses a hand to a hip (a handle); once the handle is
+    // opened, the ring it leaves was cut near the point farthest from its cap, the top of the
+    // head, where the only planes that part the ring's two sides run down the whole body: cuts of
+    // 0.97 to 1.04 vol^(2/3) of the solid. Cut where the ring is narrowest, they are limbs' and
+    // the torso's cross-sections.
+    let model = sssrig::Model::load(&sample("bcn_epileptic")).unwrap();
+    let placements = [
+        [0.3192, 0.171, 0.0497],
+        [0.9575, 0.5131, 0.1491],
+        [0.0534, 0.8683, 0.8976],
+        [0.9684, 0.8946, 0.1958],
+    ];
+    for offset in placements {
+        let mut opts = SolidOptions::default();
+        opts.proxy.offset = offset;
+        let d = run_with(&model.mesh, &opts, &SssOptions::default()).decomposition;
+        let whole = d.parts[0].measure.volume.powf(2.0 / 3.0);
+        let widest = (0..d.parts.len())
+            .filter_map(|p| cut_area(&d, p))
+            .fold(0.0, f64::max);
+        assert!(
+            widest < 0.6 * whole,
+            "{offset:?}: a cut of {}",
+            widest / whole
+        );
+    }
+}

@@ -8,6 +8,7 @@ use super::measure::{measure_with_hull, HullShape, Measure};
 use super::plane_search::{Candidate, Goal, Planes, Search, MIN_BULK, TRIED};
 use super::section::Plane;
 use crate::error::{Error, Result};
+use crate::mesh::geodesic::EdgeGraph;
 use crate::mesh::topology;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -255,9 +256,9 @@ impl Decomposition {
     }
 
     /// The cut of part `i`, how many regions it cuts and its pieces (caps tagged [`planned`]), if
-    /// one can be made. A handle is
-    /// opened, an opened ring separated, where a cut does that; otherwise (and for any other part)
-    /// the knot is resolved, by the best cut there is; failing that, the next deepest pockets.
+    /// one can be made. A handle is opened where a cut does that, an opened ring separated where it
+    /// is narrowest ([`ring_knots`]); otherwise (and for any other part) the knot is resolved, by
+    /// the best cut there is; failing that, the next deepest pockets.
     fn find_cut(&self, i: usize) -> Result<Option<(Plane, usize, Vec<Component>)>> {
         let c = &self.parts[i].component;
         let edges = &self.parts[i].edges;
@@ -290,9 +291,27 @@ impl Decomposition {
             };
             let planes = previous.insert(planes);
             let narrowest = planes.narrowest();
+            if let Goal::Separate { a, b } = goal {
+                // The ring is cut where it is narrowest: near the vertex farthest from its caps or
+                // at one of the knots along it; where they are about as narrow (a torus), the
+                // first of them, so that the cut does not wander with noise.
+                let along = ring_knots(c, edges, a as usize, b as usize).into_iter();
+                let found: Vec<(f64, _)> = (first(&s, narrowest).into_iter())
+                    .chain(along.filter_map(|k| {
+                        let s = search(goal, k, None, m.concavity);
+                        first(&s, Planes::new(s).narrowest())
+                    }))
+                    .map(|f| (new_cap_area(&f), f))
+                    .collect();
+                let least = found.iter().map(|f| f.0).fold(f64::INFINITY, f64::min);
+                if let Some((_, found)) = found.into_iter().find(|f| f.0 <= NARROWER * least) {
+                    return Ok(Some(found));
+                }
+                continue;
+            }
             if goal != Goal::Resolve {
-                // A handle or a ring is cut only where the cut opens or separates it; when no
-                // plane does, the knot is resolved instead (the next goal).
+                // A handle is cut only where the cut opens it, a ring (above) only where it is
+                // separated; when no plane does, the knot is resolved instead (the next goal).
                 if let Some(found) = first(&s, narrowest) {
                     return Ok(Some(found));
                 }
@@ -318,8 +337,8 @@ impl Decomposition {
         Ok(None)
     }
 
-    /// The vertex of part `i` farthest from its caps' centroid: where an opened ring is cut to
-    /// become two arcs.
+    /// The vertex of part `i` farthest from its caps' centroid: the first place where an opened
+    /// ring is tried to be cut into two arcs.
     fn farthest_from_caps(&self, i: usize) -> usize {
         let c = &self.parts[i].component;
         let caps: Vec<DVec3> = (0..c.triangles.len())
@@ -464,6 +483,56 @@ fn first_cut(
     }
     None
 }
+
+/// The area of the caps a planned cut makes (`regions` of them, tagged [`planned`]), on one side.
+fn new_cap_area((_, regions, pieces): &(Plane, usize, Vec<Component>)) -> f64 {
+    let made = |tag: u32| {
+        PLANNED
+            .checked_sub(tag)
+            .is_some_and(|k| (k as usize) < *regions)
+    };
+    let both: f64 = (pieces.iter())
+        .flat_map(|p| {
+            (p.triangles.iter().zip(&p.tags))
+                .filter(|&(_, &tag)| made(tag))
+                .map(|(t, _)| {
+                    let [a, b, d] = t.map(|v| p.positions[v as usize]);
+                    0.5 * (b - a).cross(d - a).length()
+                })
+        })
+        .sum();
+    0.5 * both
+}
+
+/// Where else than near the vertex farthest from its caps an opened ring (vertices `a` and `b` on
+/// the two sides of its cap, [`Goal::Separate`]) may be cut: the vertices at [`RING_KNOTS`] of
+/// the way along the shortest surface path from `a` to `b`, which runs around the ring, in that
+/// order. The
+/// farthest vertex can be the end of a branch off the ring (the head, on a ring closed by a hand
+/// on a hip), where the only planes that separate the two sides run through the whole body.
+fn ring_knots(c: &Component, edges: &topology::Edges, a: usize, b: usize) -> Vec<usize> {
+    let path = EdgeGraph::new(&c.positions, edges).shortest_path(a, b);
+    let mut along = vec![0.0];
+    for w in path.windows(2) {
+        along.push(along[along.len() - 1] + c.positions[w[0]].distance(c.positions[w[1]]));
+    }
+    let length = along.last().copied().unwrap_or(0.0);
+    let mut knots: Vec<usize> = Vec::with_capacity(RING_KNOTS.len());
+    for f in RING_KNOTS {
+        let at = path.get(along.partition_point(|&x| x < f * length));
+        knots.extend(at.filter(|k| !knots.contains(k)));
+    }
+    knots
+}
+
+/// The fractions of the way around an opened ring where [`ring_knots`] are, the middle first.
+const RING_KNOTS: [f64; 5] = [0.5, 0.35, 0.65, 0.2, 0.8];
+
+/// How much wider than the narrowest cut of an opened ring the first one tried may be and still be
+/// taken (near the farthest vertex first, then along the ring from its middle): a torus's
+/// cross-sections are all alike, and noise changes their areas by a few percent, which must not
+/// move the cut.
+const NARROWER: f64 = 1.25;
 
 /// Up to [`OTHER_KNOTS`] more knots of component `c` besides `knot` (of concavity `concavity`):
 /// the vertices deepest below its hull, each farther than [`KNOT_SPACING`] of the component's
