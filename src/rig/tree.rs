@@ -322,7 +322,7 @@ fn kruskal(nodes: &[usize], edges: &[Edge]) -> Vec<usize> {
 /// How much stronger than the weakest bone of its detour a bone [`fewest_branches`] drops may be
 /// (in opening area; 4 is twice the radius). A hand fused to a hip makes a contact opening a few
 /// times its wrist's (the bison's beard fused to its chest: 2.6 times); where more was dropped,
-/// the tree hung a chest from a hip through an arm (BCN at some lattice placements: 7 to 65
+/// the tree hung a chest from a hip through an arm (BCN at some lattice placements: 5 to 65
 /// times), breaking the spine to save a branch joint.
 const MAX_DETOUR: f64 = 4.0;
 
@@ -332,11 +332,11 @@ const MAX_DROPS: usize = 20_000;
 /// Among the spanning forests that drop as many breakable bones (openings) on cycles as `tree`
 /// does and have fewer branch joints (three bones or more) than it, the one that drops the least
 /// strength (then the first in bone order), provided no bone it drops is more than [`MAX_DETOUR`]
-/// times as strong as the weakest bone of the path that replaces it. A cycle of the skeleton is a handle of the solid, and
-/// where the proxy made one by fusing a hand to a hip, the contact's opening can be larger than
-/// the wrist's: the strongest tree then hangs the hand from the hip, a branch joint more than the
-/// arm ending in its hand. `None` when no forest has fewer branch joints, or when there are more
-/// than [`MAX_DROPS`] ways to try.
+/// times as strong as the weakest bone of the path that replaces it. A cycle of the skeleton is a
+/// handle of the solid, and where the proxy made one by fusing a hand to a hip, the contact's
+/// opening can be larger than the wrist's: the strongest tree then hangs the hand from the hip, a
+/// branch joint more than the arm ending in its hand. `None` when no forest has fewer branch
+/// joints, or when there are more than [`MAX_DROPS`] ways to try.
 fn fewest_branches(nodes: &[usize], edges: &[Edge], tree: &[usize]) -> Option<Vec<usize>> {
     let drop = edges.len() - tree.len();
     if drop == 0 {
