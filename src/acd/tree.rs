@@ -337,8 +337,8 @@ impl Decomposition {
         Ok(None)
     }
 
-    /// The vertex of part `i` farthest from its caps' centroid: the first place where an opened
-    /// ring is tried to be cut into two arcs.
+    /// The vertex of part `i` farthest from its caps' centroid: the first place tried for cutting
+    /// an opened ring into two arcs.
     fn farthest_from_caps(&self, i: usize) -> usize {
         let c = &self.parts[i].component;
         let caps: Vec<DVec3> = (0..c.triangles.len())
@@ -507,9 +507,9 @@ fn new_cap_area((_, regions, pieces): &(Plane, usize, Vec<Component>)) -> f64 {
 /// Where else than near the vertex farthest from its caps an opened ring (vertices `a` and `b` on
 /// the two sides of its cap, [`Goal::Separate`]) may be cut: the vertices at [`RING_KNOTS`] of
 /// the way along the shortest surface path from `a` to `b`, which runs around the ring, in that
-/// order. The
-/// farthest vertex can be the end of a branch off the ring (the head, on a ring closed by a hand
-/// on a hip), where the only planes that separate the two sides run through the whole body.
+/// order. The farthest vertex can be the end of a branch off the ring (the head, on a ring closed
+/// by a hand on a hip), where the only planes that separate the two sides run through the whole
+/// body.
 fn ring_knots(c: &Component, edges: &topology::Edges, a: usize, b: usize) -> Vec<usize> {
     let path = EdgeGraph::new(&c.positions, edges).shortest_path(a, b);
     let mut along = vec![0.0];
