@@ -259,7 +259,7 @@ impl Decomposition {
     /// one can be made. A handle is opened where a cut does that, an opened ring separated where it
     /// is narrowest ([`ring_knots`]); otherwise (and for any other part) the knot is resolved, by
     /// the best cut there is; failing that, the next deepest pockets.
-    fn find_cut(&self, i: usize) -> Result<Option<(Plane, usize, Vec<Component>)>> {
+    fn find_cut(&self, i: usize) -> Result<Option<FoundCut>> {
         let c = &self.parts[i].component;
         let edges = &self.parts[i].edges;
         let eps = 1e-9 * self.diagonal;
@@ -280,7 +280,9 @@ impl Decomposition {
             goal,
             eps,
         };
-        let first = |s: &Search, list| first_cut(s, list, self.min_piece);
+        // The cut and the area of the regions it cuts; `first` the cut alone.
+        let sized = |s: &Search, list| first_cut(s, list, self.min_piece);
+        let first = |s: &Search, list| sized(s, list).map(|(found, _)| found);
         // The goals at one knot share its planes.
         let mut previous: Option<Planes> = None;
         for (goal, knot, knot_normal) in goals {
@@ -296,15 +298,14 @@ impl Decomposition {
                 // at one of the knots along it; where they are about as narrow (a torus), the
                 // first of them, so that the cut does not wander with noise.
                 let along = ring_knots(c, edges, a as usize, b as usize).into_iter();
-                let found: Vec<(f64, _)> = (first(&s, narrowest).into_iter())
+                let found: Vec<(_, f64)> = (sized(&s, narrowest).into_iter())
                     .chain(along.filter_map(|k| {
                         let s = search(goal, k, None, m.concavity);
-                        first(&s, Planes::new(s).narrowest())
+                        sized(&s, Planes::new(s).narrowest())
                     }))
-                    .map(|f| (new_cap_area(&f), f))
                     .collect();
-                let least = found.iter().map(|f| f.0).fold(f64::INFINITY, f64::min);
-                if let Some((_, found)) = found.into_iter().find(|f| f.0 <= NARROWER * least) {
+                let least = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
+                if let Some((found, _)) = found.into_iter().find(|f| f.1 <= NARROWER * least) {
                     return Ok(Some(found));
                 }
                 continue;
@@ -454,14 +455,18 @@ pub fn acd(d: &mut Decomposition, opts: &AcdOptions) -> Result<()> {
     }
 }
 
-/// The first of the best [`TRIED`] `candidates` of `search` that can be cut and leaves no sliver and no
-/// piece shorter than `min_piece`: its plane, how many regions it cuts, and its pieces (the caps
-/// of region k tagged [`planned`]`(k)`).
+/// A cut found for a part: its plane, how many regions it cuts, and its pieces (the caps of region
+/// k tagged [`planned`]`(k)`).
+type FoundCut = (Plane, usize, Vec<Component>);
+
+/// The first of the best [`TRIED`] `candidates` of `search` that can be cut and leaves no sliver
+/// and no piece shorter than `min_piece`: its plane, how many regions it cuts, and its pieces (the
+/// caps of region k tagged [`planned`]`(k)`); with the area of the regions it cuts.
 fn first_cut(
     search: &Search,
     candidates: Vec<Candidate>,
     min_piece: f64,
-) -> Option<(Plane, usize, Vec<Component>)> {
+) -> Option<(FoundCut, f64)> {
     for cand in candidates.into_iter().take(TRIED) {
         let caps: Vec<(usize, u32)> = (cand.regions.iter().enumerate())
             .map(|(k, &r)| (r, planned(k)))
@@ -479,29 +484,14 @@ fn first_cut(
         if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= MIN_BULK) || crumb {
             continue;
         }
-        return Some((cand.section.plane, caps.len(), pieces));
+        let area = cand
+            .regions
+            .iter()
+            .map(|&r| cand.section.regions[r].area)
+            .sum();
+        return Some(((cand.section.plane, caps.len(), pieces), area));
     }
     None
-}
-
-/// The area of the caps a planned cut makes (`regions` of them, tagged [`planned`]), on one side.
-fn new_cap_area((_, regions, pieces): &(Plane, usize, Vec<Component>)) -> f64 {
-    let made = |tag: u32| {
-        PLANNED
-            .checked_sub(tag)
-            .is_some_and(|k| (k as usize) < *regions)
-    };
-    let both: f64 = (pieces.iter())
-        .flat_map(|p| {
-            (p.triangles.iter().zip(&p.tags))
-                .filter(|&(_, &tag)| made(tag))
-                .map(|(t, _)| {
-                    let [a, b, d] = t.map(|v| p.positions[v as usize]);
-                    0.5 * (b - a).cross(d - a).length()
-                })
-        })
-        .sum();
-    0.5 * both
 }
 
 /// Where else than near the vertex farthest from its caps an opened ring (vertices `a` and `b` on
