@@ -320,14 +320,23 @@ fn a_hand_cut_off_at_its_wrist_turns_about_its_wrist() {
 fn a_hand_resting_on_the_hip_is_skinned_to_its_arm_or_the_hip_not_a_blend() {
     // BCN's left hand touches its hip; the proxy fuses them and the rig breaks that cycle at the
     // contact. The skin must not blend across the contact: around the hand, each vertex follows
-    // the arm wholly or not at all.
+    // the arm wholly or not at all. The arm is the limb of the joint that leads around the lower
+    // body's outermost point, its left wrist (the region round the hand holds more thigh than hand).
     let (model, rig) = rig_of("bcn_epileptic", &RigOptions::default());
     let pts = &model.scene.positions;
     let bbox = bounds(pts);
     let (lo, hi) = (bbox.min, bbox.max);
-    let near_hand = |p: &DVec3| p.x > 0.6 * hi.x && p.y < lo.y + 0.55 * (hi.y - lo.y);
-    let hand = dominant_joint(pts, &rig, &near_hand);
-    let arm = limb_root(&rig, hand);
+    let low = |p: &DVec3| p.y < lo.y + 0.55 * (hi.y - lo.y);
+    let near_hand = |p: &DVec3| p.x > 0.6 * hi.x && low(p);
+    let wrist = (pts.iter().filter(|p| low(p)))
+        .copied()
+        .max_by(|a, b| a.x.total_cmp(&b.x))
+        .unwrap();
+    let reach = 0.03 * (hi.y - lo.y);
+    let arm = limb_root(
+        &rig,
+        dominant_joint(pts, &rig, &|p| p.distance(wrist) < reach),
+    );
     let in_arm = |mut j: usize| loop {
         if j == arm {
             break true;

@@ -73,8 +73,9 @@ pub struct Section {
 impl Section {
     /// Cuts `c` (whose edges are `edges`) by `plane`, first moving the plane by a small multiple
     /// of `eps` along its normal so that no vertex is within [`CLEARANCE`] `eps` of it (then every
-    /// crossing is proper, no two crossings coincide, and the loops are simple). The section of
-    /// the moved plane is therefore the same section again.
+    /// crossing is proper and the loops are simple; two loops touch only where the component
+    /// holds two caps of one earlier cut, see [`off_loop`]). The section of the moved plane is
+    /// therefore the same section again.
     pub fn new(c: &Component, edges: &Edges, plane: Plane, eps: f64) -> Result<Section> {
         let plane = nudge(c, plane, CLEARANCE * eps)?;
         let positive: Vec<bool> = c.positions.iter().map(|&p| plane.signed(p) > 0.0).collect();
@@ -255,7 +256,8 @@ fn chain_loops(
 }
 
 /// Groups loops into regions by nesting depth: a loop inside an even number of others is an outer
-/// boundary; one inside an odd number is a hole of the smallest loop around it.
+/// boundary; one inside an odd number is a hole of the smallest loop around it. A loop is inside a
+/// larger one when its bounding box is and a point of it off the other ([`off_loop`]) is.
 fn regions(plane: &Plane, points: &[DVec3], loops: &[Vec<u32>]) -> Vec<Region> {
     let (u, v) = plane.basis();
     let polys: Vec<Vec<DVec2>> = loops
@@ -267,10 +269,26 @@ fn regions(plane: &Plane, points: &[DVec3], loops: &[Vec<u32>]) -> Vec<Region> {
         })
         .collect();
     let areas: Vec<f64> = polys.iter().map(|p| signed_area(p).abs()).collect();
+    let boxes: Vec<(DVec2, DVec2)> = polys
+        .iter()
+        .map(|p| {
+            let lo = p.iter().copied().fold(DVec2::INFINITY, DVec2::min);
+            (lo, p.iter().copied().fold(DVec2::NEG_INFINITY, DVec2::max))
+        })
+        .collect();
+    let within = |i: usize, j: usize| {
+        let ((lo_i, hi_i), (lo_j, hi_j)) = (boxes[i], boxes[j]);
+        lo_i.cmpge(lo_j).all()
+            && hi_i.cmple(hi_j).all()
+            && inside(
+                &polys[j],
+                off_loop(&polys[i], &polys[j], (hi_j - lo_j).length()),
+            )
+    };
     let containers: Vec<Vec<usize>> = (0..polys.len())
         .map(|i| {
             (0..polys.len())
-                .filter(|&j| j != i && areas[j] > areas[i] && inside(&polys[j], polys[i][0]))
+                .filter(|&j| j != i && areas[j] > areas[i] && within(i, j))
                 .collect()
         })
         .collect();
@@ -300,6 +318,30 @@ fn regions(plane: &Plane, points: &[DVec3], loops: &[Vec<u32>]) -> Vec<Region> {
     }
     regions
 }
+
+/// A point of loop `a` that tells whether `a` lies inside loop `b`: its first point off `b` (farther
+/// from it than a millionth of `b`'s extent) of up to [`NESTING_SAMPLES`] spread along it, or
+/// failing that the farthest of them. Loops of a closed surface's section do not cross, but they
+/// can touch: a part cut open by an earlier cut keeps both caps of it, on one plane, so a later
+/// plane crosses them in two loops that share the points where it crosses the caps' common rim.
+/// Whether a shared point is inside the other loop is rounding noise; a point off it is not.
+fn off_loop(a: &[DVec2], b: &[DVec2], extent: f64) -> DVec2 {
+    let step = a.len().div_ceil(NESTING_SAMPLES).max(1);
+    let mut farthest = (f64::NEG_INFINITY, DVec2::ZERO);
+    for &p in a.iter().step_by(step) {
+        let d = loop_distance(b, p);
+        if d > 1e-6 * extent {
+            return p;
+        }
+        if d > farthest.0 {
+            farthest = (d, p);
+        }
+    }
+    farthest.1
+}
+
+/// How many points of a loop [`off_loop`] looks at.
+const NESTING_SAMPLES: usize = 64;
 
 /// The signed area of a polygon (shoelace formula), positive when counter-clockwise.
 pub fn signed_area(p: &[DVec2]) -> f64 {
@@ -344,6 +386,7 @@ fn loop_distance(poly: &[DVec2], q: DVec2) -> f64 {
 mod tests {
     use super::*;
     use crate::acd::component::tests::box_component;
+    use glam::DQuat;
 
     #[test]
     fn a_box_cut_across_has_one_square_loop() {
@@ -368,6 +411,35 @@ mod tests {
         let s = Section::new(&c, &e, Plane::through(DVec3::ZERO, DVec3::Z), 1e-9).unwrap();
         assert!(s.plane.offset.abs() > 0.0);
         assert!(c.positions.iter().all(|&p| s.plane.signed(p).abs() >= 1e-9));
+    }
+
+    #[test]
+    fn loops_that_touch_are_side_by_side_not_nested() {
+        // A U and a piece in its notch that shares its floor, as a plane crosses both caps of a
+        // part cut open by an earlier cut: the piece's loop starts at a corner of the U's. Turned
+        // about the origin, so that rounding puts the shared points on either side of the U.
+        for k in 0..32 {
+            let turn = DQuat::from_rotation_z(0.37 * k as f64);
+            let p = |x: f64, y: f64| turn * DVec3::new(x, y, 0.0);
+            let u = [
+                (0., 0.),
+                (3., 0.),
+                (3., 3.),
+                (2., 3.),
+                (2., 1.),
+                (1., 1.),
+                (1., 3.),
+                (0., 3.),
+            ];
+            let piece = [(1., 1.), (2., 1.), (1.8, 1.6), (1.2, 1.6)];
+            let points: Vec<DVec3> = u.iter().chain(&piece).map(|&(x, y)| p(x, y)).collect();
+            let loops = [(0..8).collect(), (8..12).collect()];
+            let r = regions(&Plane::through(DVec3::ZERO, DVec3::Z), &points, &loops);
+            let mut areas: Vec<f64> = r.iter().map(|r| r.area).collect();
+            areas.sort_by(f64::total_cmp);
+            assert_eq!(areas.len(), 2, "turn {k}: {areas:?}");
+            assert!((areas[0] - 0.48).abs() < 1e-9 && (areas[1] - 7.0).abs() < 1e-9);
+        }
     }
 
     #[test]

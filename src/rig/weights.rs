@@ -2,14 +2,17 @@
 //! opening the weights blend into the neighbour's over a band proportional to the opening's size,
 //! measured along the surface (so a leg never pulls the other leg, nor a finger the thigh). No
 //! blend crosses an opening where the joint tree broke a cycle (a hand resting on a hip): the tree
-//! does not link the two sides there, so neither pulls the other.
+//! does not link the two sides there, so neither pulls the other. A vertex takes the part of the
+//! solid's surface nearest it, except that a piece of skin the mesh joins only to parts the tree
+//! was torn from there goes with them ([`mend_fragments`]: the fingers of a hand the proxy fused
+//! to a thigh).
 
 use super::tree::JointTree;
 use crate::acd::opening::Opening;
 use crate::acd::Decomposition;
 use crate::error::{Error, Result};
 use crate::mesh::nearest::NearestSurface;
-use crate::mesh::topology::VertexTriangles;
+use crate::mesh::topology::{UnionFind, VertexTriangles};
 use crate::mesh::Mesh;
 use crate::skeleton::{NodeKind, Skeleton};
 use crate::solid::Solid;
@@ -87,12 +90,33 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
         .iter()
         .map(|o| o.components.map(|p| bones.influences(p, o.centroid)))
         .collect();
+    let located: Vec<([u32; 3], [f64; 3])> = (0..mesh.positions().len())
+        .into_par_iter()
+        .map(|v| locate.at(v, mesh.positions()[v]))
+        .collect();
+    let mut parts: Vec<usize> = (located.iter())
+        .map(|(corners, bary)| labels[corners[bary_max(bary)] as usize])
+        .collect();
+    // Parts the tree does not link: every opening between them is one where it broke a cycle.
+    let pairs = |keep: bool| -> std::collections::HashSet<(usize, usize)> {
+        (b.skeleton.openings.iter().zip(&crossed))
+            .filter(|(_, &c)| c == keep)
+            .flat_map(|(o, _)| [o.components, [o.components[1], o.components[0]]])
+            .map(|[x, y]| (x, y))
+            .collect()
+    };
+    let (kept, broken) = (pairs(true), pairs(false));
+    if !broken.is_empty() {
+        mend_fragments(mesh.triangles(), &mut parts, |x, y| {
+            broken.contains(&(x, y)) && !kept.contains(&(x, y))
+        });
+    }
     let out = (0..mesh.positions().len())
         .into_par_iter()
         .map(|v| {
             let x = mesh.positions()[v];
-            let (corners, bary) = locate.at(v, x);
-            let part = labels[corners[bary_max(&bary)] as usize];
+            let (corners, bary) = located[v];
+            let part = parts[v];
             let mut w: Influences = bones.influences(part, x);
             let mut blends: Vec<(f64, &Influences)> = Vec::new();
             for (k, o) in b.skeleton.openings.iter().enumerate() {
@@ -124,6 +148,59 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
         })
         .collect();
     Ok(out)
+}
+
+/// Gives each stray piece of a part's skin to the part it belongs with. A vertex takes the part of
+/// the solid's surface nearest it, and where the solid fuses surfaces that only touch (a proxy
+/// joins a hand resting on a thigh, and a cut across the palm gives the fingers to the thigh's
+/// side), the mesh's own edges run from that part into one that the joint tree was `torn` from
+/// (it broke a cycle at every opening between them): posed, the skin would tear there. A piece
+/// of a part's vertices that the mesh's edges join whose every edge out leads to parts torn from
+/// its own takes the part most of them lead to; a piece with some edge to another part, or none
+/// out at all (a shell of its own), keeps its part.
+fn mend_fragments(
+    triangles: &[[u32; 3]],
+    parts: &mut [usize],
+    torn: impl Fn(usize, usize) -> bool,
+) {
+    let ends = crate::mesh::topology::edge_ends(triangles);
+    let mut piece = UnionFind::new(parts.len());
+    for &(a, b) in &ends {
+        if parts[a as usize] == parts[b as usize] {
+            piece.union(a, b);
+        }
+    }
+    let piece_of: Vec<u32> = (0..parts.len() as u32).map(|v| piece.find(v)).collect();
+    // Per piece: the torn parts its edges out lead to (with counts), and whether another does.
+    let mut leads: FxHashMap<u32, (bool, FxHashMap<usize, u32>)> = FxHashMap::default();
+    for &(a, b) in &ends {
+        let (pa, pb) = (parts[a as usize], parts[b as usize]);
+        if pa == pb {
+            continue;
+        }
+        for (v, from, to) in [(a, pa, pb), (b, pb, pa)] {
+            let entry = leads.entry(piece_of[v as usize]).or_default();
+            if torn(from, to) {
+                *entry.1.entry(to).or_insert(0) += 1;
+            } else {
+                entry.0 = true;
+            }
+        }
+    }
+    let new_part: FxHashMap<u32, usize> = (leads.into_iter())
+        .filter(|(_, (elsewhere, _))| !elsewhere)
+        .filter_map(|(p, (_, counts))| {
+            let to = counts
+                .into_iter()
+                .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)));
+            to.map(|(part, _)| (p, part))
+        })
+        .collect();
+    for (v, part) in parts.iter_mut().enumerate() {
+        if let Some(&to) = new_part.get(&piece_of[v]) {
+            *part = to;
+        }
+    }
 }
 
 fn bary_max(b: &[f64; 3]) -> usize {
@@ -359,5 +436,29 @@ impl Locator {
                 (s.corners(at.triangle), at.barycentric)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_piece_joined_only_to_parts_torn_from_its_own_goes_with_them() {
+        // A strip of five columns of two vertices (parts 0, 0, 1, 2, 2), and a triangle of part 2
+        // on its own. The tree was torn from 1 to 2, not from 0 to 1.
+        let mut triangles: Vec<[u32; 3]> = (0..4u32)
+            .flat_map(|i| {
+                [
+                    [2 * i, 2 * i + 2, 2 * i + 1],
+                    [2 * i + 1, 2 * i + 2, 2 * i + 3],
+                ]
+            })
+            .collect();
+        triangles.push([10, 11, 12]);
+        let mut parts = vec![0, 0, 0, 0, 1, 1, 2, 2, 2, 2, 2, 2, 2];
+        let torn = |a: usize, b: usize| a.min(b) == 1 && a.max(b) == 2;
+        mend_fragments(&triangles, &mut parts, torn);
+        assert_eq!(parts, [0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2]);
     }
 }
