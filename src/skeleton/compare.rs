@@ -146,15 +146,22 @@ fn mapping_cost(a: &Reduced, b: &Reduced, map: &[Option<usize>]) -> usize {
     cost
 }
 
-/// The node mapping of least edit cost: exact by branch and bound up to [`EXACT_LIMIT`] nodes,
-/// else greedy by degree.
+/// How many partial mappings the exact search may examine before it settles for the best found (an
+/// upper bound, as the greedy mapping is): a pair of skeletons whose bound stays weak (the hand's
+/// and a posed copy's, once) took the search seven minutes, and stops within this after about a
+/// minute with the same distances.
+pub const SEARCH_BUDGET: usize = 40_000_000;
+
+/// The node mapping of least edit cost: exact by branch and bound up to [`EXACT_LIMIT`] nodes
+/// (within [`SEARCH_BUDGET`] steps), else greedy by degree.
 fn best_mapping(a: &Reduced, b: &Reduced) -> (usize, Vec<Option<usize>>) {
     let greedy = greedy_mapping(a, b);
     let mut best = (mapping_cost(a, b, &greedy), greedy);
     if a.nodes.max(b.nodes) <= EXACT_LIMIT {
         let mut map = vec![None; a.nodes];
         let mut taken = vec![false; b.nodes];
-        search(a, b, 0, &mut map, &mut taken, &mut best);
+        let mut budget = SEARCH_BUDGET;
+        search(a, b, 0, &mut map, &mut taken, &mut best, &mut budget);
     }
     best
 }
@@ -166,7 +173,12 @@ fn search(
     map: &mut Vec<Option<usize>>,
     taken: &mut Vec<bool>,
     best: &mut (usize, Vec<Option<usize>>),
+    budget: &mut usize,
 ) {
+    if *budget == 0 {
+        return;
+    }
+    *budget -= 1;
     if lower_bound(a, b, i, map) >= best.0 {
         return;
     }
@@ -181,12 +193,12 @@ fn search(
         if !taken[j] {
             taken[j] = true;
             map[i] = Some(j);
-            search(a, b, i + 1, map, taken, best);
+            search(a, b, i + 1, map, taken, best, budget);
             taken[j] = false;
         }
     }
     map[i] = None;
-    search(a, b, i + 1, map, taken, best);
+    search(a, b, i + 1, map, taken, best, budget);
 }
 
 /// A lower bound on the cost of any completion of the first `i` assignments: the node operations
