@@ -157,7 +157,8 @@ pub fn welded_weights(mesh: &Mesh, b: &Binding, opts: &WeightOptions) -> Result<
 /// (it broke a cycle at every opening between them): posed, the skin would tear there. A piece
 /// of a part's vertices that the mesh's edges join whose every edge out leads to parts torn from
 /// its own takes the part most of them lead to; a piece with some edge to another part, or none
-/// out at all (a shell of its own), keeps its part.
+/// out at all (a shell of its own), keeps its part, and of two such pieces that lead to each other
+/// only the smaller moves.
 fn mend_fragments(
     triangles: &[[u32; 3]],
     parts: &mut [usize],
@@ -171,30 +172,49 @@ fn mend_fragments(
         }
     }
     let piece_of: Vec<u32> = (0..parts.len() as u32).map(|v| piece.find(v)).collect();
-    // Per piece: the torn parts its edges out lead to (with counts), and whether another does.
-    let mut leads: FxHashMap<u32, (bool, FxHashMap<usize, u32>)> = FxHashMap::default();
+    let mut size: FxHashMap<u32, usize> = FxHashMap::default();
+    piece_of
+        .iter()
+        .for_each(|&p| *size.entry(p).or_insert(0) += 1);
+    // Per piece: whether an edge out leads to a part not torn from its own, and the torn parts
+    // and pieces the others lead to.
+    #[derive(Default)]
+    struct Leads {
+        elsewhere: bool,
+        parts: FxHashMap<usize, u32>,
+        pieces: Vec<u32>,
+    }
+    let mut leads: FxHashMap<u32, Leads> = FxHashMap::default();
     for &(a, b) in &ends {
         let (pa, pb) = (parts[a as usize], parts[b as usize]);
         if pa == pb {
             continue;
         }
-        for (v, from, to) in [(a, pa, pb), (b, pb, pa)] {
+        for (v, w, from, to) in [(a, b, pa, pb), (b, a, pb, pa)] {
             let entry = leads.entry(piece_of[v as usize]).or_default();
             if torn(from, to) {
-                *entry.1.entry(to).or_insert(0) += 1;
+                *entry.parts.entry(to).or_insert(0) += 1;
+                entry.pieces.push(piece_of[w as usize]);
             } else {
-                entry.0 = true;
+                entry.elsewhere = true;
             }
         }
     }
-    let new_part: FxHashMap<u32, usize> = (leads.into_iter())
-        .filter(|(_, (elsewhere, _))| !elsewhere)
-        .filter_map(|(p, (_, counts))| {
-            let to = counts
-                .into_iter()
-                .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)));
-            to.map(|(part, _)| (p, part))
+    let strays: FxHashMap<u32, usize> = (leads.iter())
+        .filter(|(_, l)| !l.elsewhere)
+        .filter_map(|(&p, l)| {
+            let to = (l.parts.iter()).max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)));
+            to.map(|(&part, _)| (p, part))
         })
+        .collect();
+    // Two strays that lead only to each other (a shell the tree was torn across) would trade
+    // parts: the smaller goes, the larger stays.
+    let key = |p: u32| (size[&p], p);
+    let new_part: FxHashMap<u32, usize> = (strays.iter())
+        .filter(|(&p, _)| {
+            (leads[&p].pieces.iter()).all(|&q| !strays.contains_key(&q) || key(q) > key(p))
+        })
+        .map(|(&p, &to)| (p, to))
         .collect();
     for (v, part) in parts.iter_mut().enumerate() {
         if let Some(&to) = new_part.get(&piece_of[v]) {
@@ -456,9 +476,13 @@ mod tests {
             })
             .collect();
         triangles.push([10, 11, 12]);
-        let mut parts = vec![0, 0, 0, 0, 1, 1, 2, 2, 2, 2, 2, 2, 2];
+        // And a fan of four triangles round vertex 13 whose centre and one rim vertex are part 1,
+        // the other three part 2: the two pieces lead only to each other; the smaller goes.
+        triangles.extend([[13, 14, 15], [13, 15, 16], [13, 16, 17], [13, 17, 14]]);
+        let mut parts = vec![0, 0, 0, 0, 1, 1, 2, 2, 2, 2, 2, 2, 2, 1, 1, 2, 2, 2];
         let torn = |a: usize, b: usize| a.min(b) == 1 && a.max(b) == 2;
         mend_fragments(&triangles, &mut parts, torn);
-        assert_eq!(parts, [0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2]);
+        assert_eq!(parts[..13], [0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2]);
+        assert_eq!(parts[13..], [2; 5]);
     }
 }
