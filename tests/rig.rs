@@ -320,8 +320,9 @@ fn a_hand_cut_off_at_its_wrist_turns_about_its_wrist() {
 fn a_hand_resting_on_the_hip_is_skinned_to_its_arm_or_the_hip_not_a_blend() {
     // BCN's left hand touches its hip; the proxy fuses them and the rig breaks that cycle at the
     // contact. The skin must not blend across the contact: around the hand, each vertex follows
-    // the arm wholly or not at all. The arm is the limb of the joint that leads around the lower
-    // body's outermost point, its left wrist (the region round the hand holds more thigh than hand).
+    // the arm wholly or not at all. The arm is the limb of the joint that most weighs the skin
+    // round the lower body's outermost point, the left wrist (the region round the hand holds more
+    // thigh than hand, so its own dominant joint is the thigh's).
     let (model, rig) = rig_of("bcn_epileptic", &RigOptions::default());
     let pts = &model.scene.positions;
     let bbox = bounds(pts);

@@ -396,23 +396,21 @@ fn a_part_cut_open_can_still_be_cut() {
     // where it crosses their rim. Those loops were taken for a loop and its hole, so every cut of
     // the part failed to cap, and Frankie's body, head, legs and an arm stayed one part (3 parts
     // in all, 9 joints). No part with Err(C, S) above τ may be left that is not small.
-    for (name, offset) in [("frankie", [0.7876, 0.5657, 0.7455])] {
-        let model = sssrig::Model::load(&sample(name)).unwrap();
-        let mut opts = SolidOptions::default();
-        opts.proxy.offset = offset;
-        let r = run_with(&model.mesh, &opts, &SssOptions::default());
-        let d = &r.decomposition;
-        let whole: f64 = (d.parts.iter())
-            .filter(|p| p.parent.is_none())
-            .map(|p| p.measure.volume)
-            .sum();
-        for &p in r.parts() {
-            let share = d.parts[p].measure.volume / whole;
-            assert!(
-                r.errors[p] <= SssOptions::default().tau || share < 0.03,
-                "{name} {offset:?}: part {p} ({share:.3} of the volume) has error {:.3}",
-                r.errors[p]
-            );
-        }
+    let model = sssrig::Model::load(&sample("frankie")).unwrap();
+    let mut opts = SolidOptions::default();
+    opts.proxy.offset = [0.7876, 0.5657, 0.7455];
+    let r = run_with(&model.mesh, &opts, &SssOptions::default());
+    let d = &r.decomposition;
+    let whole: f64 = (d.parts.iter())
+        .filter(|p| p.parent.is_none())
+        .map(|p| p.measure.volume)
+        .sum();
+    for &p in r.parts() {
+        let share = d.parts[p].measure.volume / whole;
+        assert!(
+            r.errors[p] <= SssOptions::default().tau || share < 0.03,
+            "part {p} ({share:.3} of the volume) has error {:.3}",
+            r.errors[p]
+        );
     }
 }
