@@ -280,7 +280,7 @@ impl Decomposition {
             goal,
             eps,
         };
-        // The cut and the area of the regions it cuts; `first` the cut alone.
+        // The cut and the area of its (largest) region; `first` the cut alone.
         let sized = |s: &Search, list| first_cut(s, list, self.min_piece);
         let first = |s: &Search, list| sized(s, list).map(|(found, _)| found);
         // The goals at one knot share its planes.
@@ -461,7 +461,8 @@ type FoundCut = (Plane, usize, Vec<Component>);
 
 /// The first of the best [`TRIED`] `candidates` of `search` that can be cut and leaves no sliver
 /// and no piece shorter than `min_piece`: its plane, how many regions it cuts, and its pieces (the
-/// caps of region k tagged [`planned`]`(k)`); with the area of the regions it cuts.
+/// caps of region k tagged [`planned`]`(k)`); with the area of the largest region it cuts (the
+/// only one, but for [`Goal::Resolve`]).
 fn first_cut(
     search: &Search,
     candidates: Vec<Candidate>,
@@ -484,12 +485,7 @@ fn first_cut(
         if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= MIN_BULK) || crumb {
             continue;
         }
-        let area = cand
-            .regions
-            .iter()
-            .map(|&r| cand.section.regions[r].area)
-            .sum();
-        return Some(((cand.section.plane, caps.len(), pieces), area));
+        return Some(((cand.section.plane, caps.len(), pieces), cand.area));
     }
     None
 }

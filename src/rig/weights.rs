@@ -172,10 +172,8 @@ fn mend_fragments(
         }
     }
     let piece_of: Vec<u32> = (0..parts.len() as u32).map(|v| piece.find(v)).collect();
-    let mut size: FxHashMap<u32, usize> = FxHashMap::default();
-    piece_of
-        .iter()
-        .for_each(|&p| *size.entry(p).or_insert(0) += 1);
+    let mut size = vec![0usize; parts.len()];
+    piece_of.iter().for_each(|&p| size[p as usize] += 1);
     // Per piece: whether an edge out leads to a part not torn from its own, and the torn parts
     // and pieces the others lead to.
     #[derive(Default)]
@@ -209,7 +207,7 @@ fn mend_fragments(
         .collect();
     // Two strays that lead only to each other (a shell the tree was torn across) would trade
     // parts: the smaller goes, the larger stays.
-    let key = |p: u32| (size[&p], p);
+    let key = |p: u32| (size[p as usize], p);
     let new_part: FxHashMap<u32, usize> = (strays.iter())
         .filter(|(&p, _)| {
             (leads[&p].pieces.iter()).all(|&q| !strays.contains_key(&q) || key(q) > key(p))
