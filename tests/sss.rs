@@ -67,13 +67,15 @@ fn the_torus_gets_a_cycle() {
 
 #[test]
 fn a_character_keeps_a_cycle_per_handle() {
-    // The BCN character's proxy joins each hand to its hip: genus 2. Its first cut opens one ring
-    // through the hip, and later cuts split that cap; the cycle must stay at the hip (where the
-    // leg hangs from the pelvis), not be given up for the hand's touch.
+    // The BCN character's left arm touches its side: the hand rests on the hip and the forearm
+    // lies within a voxel or two of the waist. The proxy plugs the narrow tunnel between forearm
+    // and waist (genus 2 without the plug, depending on the lattice's placement) and keeps the
+    // ring through the arm: genus 1. Its first cut opens the ring through the hip, and later cuts
+    // split that cap; the cycle must stay at the hip, not be given up for the hand's touch.
     let model = sssrig::Model::load(&sample("bcn_epileptic")).unwrap();
     let s = solid(&model.mesh, &Default::default()).unwrap();
     let genus: u32 = s.shells.iter().map(|c| c.genus()).sum();
-    assert_eq!(genus, 2);
+    assert_eq!(genus, 1);
     let r = sss(
         s.decomposition(model.mesh.size()).unwrap(),
         &SssOptions::default(),

@@ -22,12 +22,16 @@
 //!    outside on both sides (an open sheet, a part thinner than a voxel) it is thickened to a slab
 //!    of half-width √3/2 voxels instead of vanishing; then a light binomial blur, which removes
 //!    one-node tunnels and specks where surfaces come within a voxel of each other;
-//! 7. [`isosurface`] of that field at 0, without the shells that enclose less than one voxel.
+//! 7. the tunnels that a closing by `close` voxels would fill get a thin plug across
+//!    ([`tunnels`]): where two surfaces come within a voxel or two (lips, a hand on a thigh)
+//!    whether a tunnel is left between them depends on how the lattice falls, and each one is a
+//!    handle the decomposition would have to cut. No gap is webbed and no pocket filled;
+//! 8. [`isosurface`] of that field at 0, without the shells that enclose less than one voxel.
 //!
 //! Shells inside or touching others (or closer than about a voxel) merge into one solid;
 //! free-floating shells stay separate. Everything is linear in triangles plus voxels, except the
-//! winding numbers (at most 16 of them, each over blocks of triangles) and an edge sort of the
-//! input when one is needed.
+//! winding numbers (at most 16 of them, each over blocks of triangles), an edge sort of the input
+//! when one is needed and a sort of the nodes a closing adds, for the plugs.
 
 pub(crate) mod band;
 mod crossings;
@@ -35,6 +39,7 @@ mod edt;
 mod flood;
 mod lattice;
 mod seal;
+mod tunnels;
 mod winding;
 
 use crate::error::{Error, Result};
@@ -69,6 +74,11 @@ const REACH_SLACK: f64 = 1.75;
 /// outer side of a solid's skin from an open sheet.
 const PROBE_DEPTH: f64 = 1.0;
 
+/// The field value (in voxels, negative: inside) given to the nodes of a tunnel's plug. Their open
+/// neighbours lie within a voxel or so of the surface, so the plug comes out a fraction of a voxel
+/// thick.
+const PLUG_DEPTH: f64 = 0.25;
+
 /// The resolution, closing and lattice placement of [`watertight_proxy`].
 ///
 /// Defaults: `resolution` 96 and `close` 2. At 96 voxels along the longest side a 1.8 m character
@@ -84,7 +94,7 @@ pub struct ProxyOptions {
     /// padded lattice at most [`MAX_LATTICE`] nodes).
     pub resolution: usize,
     /// Voxels of morphological closing: holes up to about `2 · (close + 0.87)` voxels wide that lead
-    /// into an interior are sealed.
+    /// into an interior are sealed, and tunnels that a closing this wide fills are plugged.
     pub close: usize,
     /// The lattice's placement: a shift of every node along the input's three axes, in voxels
     /// (each in 0..=1; 0 puts the nodes half a voxel off the bounding box's sides). Parts about a
@@ -119,12 +129,22 @@ pub fn watertight_proxy(mesh: &Mesh, opts: &ProxyOptions) -> Result<Mesh> {
     band.grow(mesh, &lattice);
     let blocked = crossings::blocked_edges(mesh, &lattice);
     let (outside, grown) = outside(mesh, &lattice, &band, &blocked, opts.close);
-    let field = blur(
+    let mut field = blur(
         &lattice,
         signed_field(mesh, &lattice, &band, &outside, &grown),
     );
+    plug_tunnels(&lattice, &mut field, opts.close);
     let grid = Grid::new(lattice.origin, lattice.h, lattice.dims, field)?;
     drop_specks(isosurface(&grid, 0.0)?, lattice.h.powi(3))
+}
+
+/// Makes the nodes of [`tunnels::plug`]'s plugs, across the tunnels that a closing of `close`
+/// voxels would fill, solid: [`PLUG_DEPTH`] voxels inside.
+fn plug_tunnels(lattice: &Lattice, field: &mut [f32], close: usize) {
+    let mut solid: Vec<bool> = field.iter().map(|&f| f < 0.0).collect();
+    for i in tunnels::plug(lattice, &mut solid, close) {
+        field[i] = (-PLUG_DEPTH * lattice.h) as f32;
+    }
 }
 
 /// The lattice over `bbox` with `resolution` voxels along its longest side and `close + 3` voxels
@@ -592,6 +612,29 @@ mod tests {
         let other = moved(&bar, |p| p + DVec3::X * (0.25 + gap));
         let (_, shells, genus, _) = proxy(&union(&[bar, other]), 64, 2);
         assert_eq!((shells, genus), (2, 0));
+    }
+
+    #[test]
+    fn a_narrow_tunnel_is_plugged_at_every_placement_and_a_wide_one_kept() {
+        // Tori whose holes are 2 and 21 voxels across at resolution 64.
+        for (minor, genus) in [(0.94, 0), (0.5, 1)] {
+            let torus = shapes::torus(1.0, minor, 96, 48).unwrap();
+            for k in 0..8 {
+                let offset = [0.37 * k as f64, 0.61 * k as f64, 0.13 * k as f64].map(|x| x % 1.0);
+                let opts = ProxyOptions {
+                    resolution: 64,
+                    offset,
+                    ..Default::default()
+                };
+                let f = watertight_proxy(&torus, &opts).unwrap().facts();
+                assert!(f.closed && f.orientable && f.non_manifold_edges == 0);
+                assert_eq!(
+                    (f.shells, f.genus),
+                    (1, Some(genus)),
+                    "minor {minor}, {offset:?}"
+                );
+            }
+        }
     }
 
     #[test]
