@@ -121,8 +121,9 @@ impl Default for ProxyOptions {
 /// along the longest side of the input's bounding box. It lies in the input's frame; where the
 /// input bounds a solid it follows the surface to a fraction of a voxel (the final blur moves a
 /// sphere of radius ρ inward by about h²/(2ρ) for voxel size h), open sheets become slabs about
-/// 1.7 voxels thick and sealed holes get caps that sag into them by up to `close` voxels. Fails on
-/// a zero-size input or options out of range.
+/// 1.7 voxels thick, sealed holes get caps that sag into them by up to `close` voxels and narrow
+/// tunnels get plugs a fraction of a voxel thick. Fails on a zero-size input or options out of
+/// range.
 pub fn watertight_proxy(mesh: &Mesh, opts: &ProxyOptions) -> Result<Mesh> {
     let lattice = lattice_around(&mesh.bbox(), opts)?;
     let mut band = band::nearest_band(mesh, &lattice, BAND_MARGIN * lattice.h);

@@ -28,15 +28,19 @@
 
 use super::edt;
 use super::lattice::Lattice;
+use rayon::prelude::*;
+use std::collections::HashMap;
 
 /// Plugs every tunnel through `solid` that a closing of radius `r` voxels would fill (see the
 /// module doc); returns the nodes made solid.
 pub(super) fn plug(lattice: &Lattice, solid: &mut [bool], r: usize) -> Vec<usize> {
     let link = Link::new(lattice);
     let r2 = (r * r) as f32;
-    let near = edt::squared_distance(lattice, |i| solid[i]);
-    let open = edt::squared_distance(lattice, |i| near[i] > r2);
+    // Both only compared with r²: exact up to it is enough.
+    let near = edt::squared_distance_within(lattice, |i| solid[i], r2);
+    let open = edt::squared_distance_within(lattice, |i| near[i] > r2, r2);
     let mut closed: Vec<(f32, usize)> = (0..lattice.len())
+        .into_par_iter()
         .filter(|&i| !solid[i] && open[i] > r2)
         .map(|i| (near[i], i))
         .collect();
@@ -69,14 +73,10 @@ pub(super) fn plug(lattice: &Lattice, solid: &mut [bool], r: usize) -> Vec<usize
         }
         // Each sealed pocket lies beside a plug node (its search began there): the last added of
         // them is opened, so every round removes a node and the loop ends.
-        let mut rank = vec![usize::MAX; lattice.len()];
-        for (k, &i) in added.iter().enumerate() {
-            rank[i] = k;
-        }
+        let rank: HashMap<usize, usize> = added.iter().enumerate().map(|(k, &i)| (i, k)).collect();
         for beside in sealed {
-            let plugs = beside.into_iter().filter(|&i| rank[i] != usize::MAX);
-            if let Some(last) = plugs.max_by_key(|&i| rank[i]) {
-                solid[last] = false;
+            if let Some(last) = beside.into_iter().filter_map(|i| rank.get(&i)).max() {
+                solid[added[*last]] = false;
             }
         }
     }
