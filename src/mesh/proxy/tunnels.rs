@@ -7,9 +7,10 @@
 //! tunnel that a morphological closing of radius `r` would fill is spanned by a thin plug, and
 //! nothing else changes: no gap is webbed, no pocket is filled.
 //!
-//! The solid is the set of nodes where the field is negative; marching tetrahedra on the Kuhn
-//! triangulation (see [`crate::mesh::isosurface`]) bound exactly the full subcomplex on those nodes,
-//! so its topology is decided on the nodes' links. The link of a node is the 2-sphere of its 14
+//! The solid is the set of nodes where the field is negative: marching tetrahedra on the Kuhn
+//! triangulation (see [`crate::mesh::isosurface`]) bound the region where the piecewise-linear
+//! field is negative, which retracts onto the full subcomplex on those nodes, so its topology is
+//! decided on the nodes' links. The link of a node is the 2-sphere of its 14
 //! Kuhn neighbours (± the seven nonzero 0/1 offsets), 36 edges and 24 triangles, and the part of
 //! it in the solid tells what adding the node does: a connected part with Euler characteristic 1
 //! (a disc: the node is *simple*) changes nothing, a connected part with χ ≤ 0 (an annulus) closes
