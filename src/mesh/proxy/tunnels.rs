@@ -434,4 +434,61 @@ mod tests {
         assert_eq!(euler(&l, &s), 2);
         assert!(plug(&l, &mut s, 2).is_empty());
     }
+
+    /// The number of connected sets of nodes where `member` holds (joined along Kuhn edges).
+    fn pieces(l: &Lattice, member: impl Fn(usize) -> bool) -> usize {
+        let link = Link::new(l);
+        let mut seen = vec![false; l.len()];
+        let mut count = 0;
+        for seed in 0..l.len() {
+            if seen[seed] || !member(seed) {
+                continue;
+            }
+            count += 1;
+            seen[seed] = true;
+            let mut stack = vec![seed];
+            while let Some(i) = stack.pop() {
+                for j in link.neighbours(l, i) {
+                    if !seen[j] && member(j) {
+                        seen[j] = true;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        count
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+        /// Whatever the solid (a union of boxes, so with tunnels, gaps and pockets of every width),
+        /// the plugs only add nodes, join no two pieces of it, close no pocket and open no tunnel:
+        /// the solid's χ (pieces − tunnels + cavities) can only grow, by the tunnels plugged.
+        #[test]
+        fn plugs_join_nothing_and_seal_nothing(
+            boxes in proptest::collection::vec(
+                (2usize..14, 2usize..14, 2usize..14, 1usize..6, 1usize..6, 1usize..6),
+                1..8,
+            ),
+            holes in proptest::collection::vec(
+                (2usize..14, 2usize..14, 2usize..14, 1usize..4, 1usize..4, 1usize..4),
+                0..6,
+            ),
+        ) {
+            let inside = |list: &[(usize, usize, usize, usize, usize, usize)], c: [usize; 3]| {
+                list.iter().any(|&(x, y, z, a, b, d)| {
+                    (x..x + a).contains(&c[0]) && (y..y + b).contains(&c[1]) && (z..z + d).contains(&c[2])
+                })
+            };
+            let (l, mut s) = solid(20, |c| inside(&boxes, c) && !inside(&holes, c));
+            let before = s.clone();
+            let (chi, solids, gaps) = (euler(&l, &s), pieces(&l, |i| s[i]), pieces(&l, |i| !s[i]));
+            let added = plug(&l, &mut s, 2);
+            proptest::prop_assert!((0..l.len()).all(|i| s[i] == (before[i] || added.contains(&i))));
+            proptest::prop_assert_eq!(pieces(&l, |i| s[i]), solids);
+            proptest::prop_assert_eq!(pieces(&l, |i| !s[i]), gaps);
+            proptest::prop_assert!(euler(&l, &s) >= chi);
+        }
+    }
 }
