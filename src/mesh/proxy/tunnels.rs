@@ -54,7 +54,7 @@ pub(super) fn plug(lattice: &Lattice, solid: &mut [bool], r: usize) -> Vec<usize
     for _ in 0..2 {
         for &(_, i) in &closed {
             if !solid[i] {
-                let (chi, connected) = link.part(lattice, i, solid);
+                let (chi, connected) = link.part(i, solid);
                 if connected && chi <= 1 {
                     solid[i] = true;
                     added.push(i);
@@ -63,12 +63,12 @@ pub(super) fn plug(lattice: &Lattice, solid: &mut [bool], r: usize) -> Vec<usize
         }
     }
     loop {
-        thin_back(lattice, &link, solid, &added);
+        thin_back(&link, solid, &added);
         added.retain(|&i| solid[i]);
         if added.is_empty() {
             return added;
         }
-        let sealed = sealed_pockets(lattice, &link, solid, &added);
+        let sealed = sealed_pockets(&link, solid, &added);
         if sealed.is_empty() {
             return added;
         }
@@ -84,13 +84,13 @@ pub(super) fn plug(lattice: &Lattice, solid: &mut [bool], r: usize) -> Vec<usize
 }
 
 /// Removes the nodes of `added` that are simple, last added first, until none is.
-fn thin_back(lattice: &Lattice, link: &Link, solid: &mut [bool], added: &[usize]) {
+fn thin_back(link: &Link, solid: &mut [bool], added: &[usize]) {
     loop {
         let mut changed = false;
         for &i in added.iter().rev() {
             if solid[i] {
                 solid[i] = false;
-                let (chi, connected) = link.part(lattice, i, solid);
+                let (chi, connected) = link.part(i, solid);
                 if connected && chi == 1 {
                     changed = true;
                 } else {
@@ -110,13 +110,9 @@ fn thin_back(lattice: &Lattice, link: &Link, solid: &mut [bool], added: &[usize]
 /// Each set is searched best-first, nearest to the border first, and given up as soon as it
 /// reaches the border or a node already known to: the open outside is left after a short walk,
 /// a pocket is walked whole.
-fn sealed_pockets(
-    lattice: &Lattice,
-    link: &Link,
-    solid: &[bool],
-    plugs: &[usize],
-) -> Vec<Vec<usize>> {
+fn sealed_pockets(link: &Link, solid: &[bool], plugs: &[usize]) -> Vec<Vec<usize>> {
     use std::cmp::Reverse;
+    let lattice = &link.lattice;
     let to_border = |i: usize| {
         let c = lattice.coords(i);
         (0..3)
@@ -128,7 +124,7 @@ fn sealed_pockets(
     let mut mark = vec![0u32; lattice.len()];
     let mut sealed = Vec::new();
     let mut search = 1;
-    for seed in plugs.iter().flat_map(|&p| link.neighbours(lattice, p)) {
+    for seed in plugs.iter().flat_map(|&p| link.neighbours(p)) {
         if solid[seed] || mark[seed] != 0 {
             continue;
         }
@@ -143,7 +139,7 @@ fn sealed_pockets(
                 out = true;
                 break;
             }
-            for j in link.neighbours(lattice, i) {
+            for j in link.neighbours(i) {
                 match (solid[j], mark[j]) {
                     (true, _) => beside.push(j),
                     (false, 1) => {
@@ -170,14 +166,14 @@ fn sealed_pockets(
     sealed
 }
 
-/// The link of a lattice node in the Kuhn triangulation: its 14 neighbours, and the pairs and
+/// The link of a node of `lattice` in the Kuhn triangulation: its 14 neighbours, and the pairs and
 /// triples of them that span an edge or a triangle with it (those mutually joined by Kuhn edges:
 /// the triangulation is a flag complex).
 struct Link {
+    lattice: Lattice,
     offsets: [[i64; 3]; 14],
     /// The index steps to the neighbours, for nodes off the lattice's border.
     steps: [isize; 14],
-    dims: [usize; 3],
     edges: Vec<(usize, usize)>,
     triangles: Vec<(usize, usize, usize)>,
 }
@@ -207,12 +203,15 @@ impl Link {
                 );
             }
         }
-        let stride = [1, lattice.dims[0], lattice.dims[0] * lattice.dims[1]].map(|s| s as isize);
-        let steps = offsets.map(|o| (0..3).map(|a| o[a] as isize * stride[a]).sum());
+        let steps = offsets.map(|o| {
+            (0..3)
+                .map(|a| o[a] as isize * lattice.stride(a) as isize)
+                .sum()
+        });
         Link {
+            lattice: *lattice,
             offsets,
             steps,
-            dims: lattice.dims,
             edges,
             triangles,
         }
@@ -230,24 +229,24 @@ impl Link {
     }
 
     /// The neighbours of node `i`, `None` off the lattice.
-    fn around(&self, lattice: &Lattice, i: usize) -> [Option<usize>; 14] {
-        let c = lattice.coords(i);
-        if (0..3).all(|a| c[a] > 0 && c[a] + 1 < self.dims[a]) {
+    fn around(&self, i: usize) -> [Option<usize>; 14] {
+        let c = self.lattice.coords(i);
+        if (0..3).all(|a| c[a] > 0 && c[a] + 1 < self.lattice.dims[a]) {
             self.steps.map(|s| Some(i.wrapping_add_signed(s)))
         } else {
-            self.offsets.map(|o| Link::at(lattice, c, o))
+            self.offsets.map(|o| Link::at(&self.lattice, c, o))
         }
     }
 
     /// The neighbours of node `i` that are on the lattice.
-    fn neighbours(&self, lattice: &Lattice, i: usize) -> impl Iterator<Item = usize> {
-        self.around(lattice, i).into_iter().flatten()
+    fn neighbours(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        self.around(i).into_iter().flatten()
     }
 
     /// The Euler characteristic of the part of node `i`'s link in `solid` (off the lattice counts
     /// as not solid), and whether that part is connected and not empty.
-    fn part(&self, lattice: &Lattice, i: usize, solid: &[bool]) -> (i64, bool) {
-        let m = self.around(lattice, i).map(|j| j.is_some_and(|j| solid[j]));
+    fn part(&self, i: usize, solid: &[bool]) -> (i64, bool) {
+        let m = self.around(i).map(|j| j.is_some_and(|j| solid[j]));
         let vertices = m.iter().filter(|&&x| x).count() as i64;
         let mut root: [usize; 14] = std::array::from_fn(|k| k);
         fn find(root: &mut [usize; 14], mut x: usize) -> usize {
@@ -333,7 +332,7 @@ mod tests {
         let (l, s) = solid(3, |_| true);
         let link = Link::new(&l);
         assert_eq!((link.edges.len(), link.triangles.len()), (36, 24));
-        assert_eq!(link.part(&l, l.index([1, 1, 1]), &s), (2, true));
+        assert_eq!(link.part(l.index([1, 1, 1]), &s), (2, true));
         assert_eq!(euler(&l, &s), 1);
     }
 
@@ -367,7 +366,7 @@ mod tests {
     /// Whether every non-solid node beside the solid reaches the border.
     fn no_pocket_sealed(l: &Lattice, s: &[bool]) -> bool {
         let all: Vec<usize> = (0..l.len()).filter(|&i| s[i]).collect();
-        sealed_pockets(l, &Link::new(l), s, &all).is_empty()
+        sealed_pockets(&Link::new(l), s, &all).is_empty()
     }
 
     #[test]
@@ -407,12 +406,12 @@ mod tests {
         // Solid on two opposite sides only: adding the centre would join them.
         s[l.index([0, 1, 1])] = true;
         s[l.index([2, 1, 1])] = true;
-        assert_eq!(link.part(&l, centre, &s), (2, false));
+        assert_eq!(link.part(centre, &s), (2, false));
         // A ring of solid around the centre in the z = 1 plane: adding it closes a tunnel.
         for (x, y) in [(0, 0), (1, 0), (2, 1), (2, 2), (1, 2), (0, 1)] {
             s[l.index([x, y, 1])] = true;
         }
-        let (chi, connected) = link.part(&l, centre, &s);
+        let (chi, connected) = link.part(centre, &s);
         assert!(connected && chi <= 0, "{chi}");
     }
 
@@ -448,7 +447,7 @@ mod tests {
             seen[seed] = true;
             let mut stack = vec![seed];
             while let Some(i) = stack.pop() {
-                for j in link.neighbours(l, i) {
+                for j in link.neighbours(i) {
                     if !seen[j] && member(j) {
                         seen[j] = true;
                         stack.push(j);
