@@ -5,9 +5,11 @@ A proxy (the closed stand-in sssrig makes for an open or messy mesh) is built on
 whose placement against the mesh is arbitrary; parts about a voxel thick or apart come out
 differently for different placements, and so can the rig. This rigs every character of
 ../shared/corpus/unrigged/ with `--lattice-offset` at the default placement and at K - 1 others
-(K = 16 unless told; the R3 low-discrepancy sequence, so they spread evenly over the voxel),
-scores each with ../shared/tools/score.py, and prints per character the default run, the median
-and the range, and the medians of those over the characters.
+(K = 48 unless told; the R3 low-discrepancy sequence, so they spread evenly over the voxel),
+scores each with ../shared/tools/score.py, and prints per character the default run, the median,
+the mean and the range, and the medians of those over the characters. (Sixteen placements were
+too few: Frankie's errors fall in groups far apart, and its median over 16 was 0.118 where over 48 it is
+0.089.)
 
     python3 scripts/placement_quality.py [--placements K] [--out DIR] [-- extra sssrig rig options]
 
@@ -51,7 +53,7 @@ def main():
         i = argv.index("--")
         argv, args_rig = argv[:i], argv[i + 1:]
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--placements", type=int, default=16)
+    p.add_argument("--placements", type=int, default=48)
     p.add_argument("--out", default=os.path.join(ROOT, "target", "placement"))
     a = p.parse_args(argv)
     subprocess.run(["cargo", "build", "--release", "--quiet", "--manifest-path",
@@ -74,9 +76,9 @@ def main():
     print(f"{len(offsets)} placements: " + "; ".join(",".join(map(str, o)) for o in offsets))
     print()
     print("| character | joints: default, median (range) | CD-J2J % median | agreement median "
-          "| deform: default | median | best | worst |")
-    print("|---|---|---|---|---|---|---|---|")
-    med = {k: [] for k in ("deform0", "deform", "j2j", "agree")}
+          "| deform: default | median | mean | best | worst |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    med = {k: [] for k in ("deform0", "deform", "mean", "j2j", "agree")}
     for name in names:
         r = rows[name]
         col = {k: [x[k] for x in r] for k in KEYS}
@@ -85,14 +87,16 @@ def main():
         print(f"| {name} | {j[0]:.0f}, {statistics.median(j):.0f} ({min(j):.0f}–{max(j):.0f}) "
               f"| {100 * statistics.median(col['cd_j2j_unit']):.2f} "
               f"| {statistics.median(col['skin_agreement']):.3f} "
-              f"| {d[0]:.4f} | {statistics.median(d):.4f} | {min(d):.4f} | {max(d):.4f} |")
+              f"| {d[0]:.4f} | {statistics.median(d):.4f} | {statistics.mean(d):.4f} "
+              f"| {min(d):.4f} | {max(d):.4f} |")
         med["deform0"].append(d[0])
         med["deform"].append(statistics.median(d))
+        med["mean"].append(statistics.mean(d))
         med["j2j"].append(statistics.median(col["cd_j2j_unit"]))
         med["agree"].append(statistics.median(col["skin_agreement"]))
     print(f"| **median** | | {100 * statistics.median(med['j2j']):.2f} | "
           f"{statistics.median(med['agree']):.3f} | {statistics.median(med['deform0']):.4f} | "
-          f"{statistics.median(med['deform']):.4f} | | |")
+          f"{statistics.median(med['deform']):.4f} | {statistics.median(med['mean']):.4f} | | |")
 
 
 if __name__ == "__main__":
