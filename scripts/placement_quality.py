@@ -8,8 +8,8 @@ differently for different placements, and so can the rig. This rigs every charac
 (K = 48 unless told; the R3 low-discrepancy sequence, so they spread evenly over the voxel),
 scores each with ../shared/tools/score.py, and prints per character the default run, the median,
 the mean and the range, and the medians of those over the characters. (Sixteen placements were
-too few: Frankie's errors fall in groups far apart, and its median over 16 was 0.118 where over 48 it is
-0.089.)
+too few: Frankie's errors fall in groups far apart, and its median over 16 was 0.118 where over
+48 it is 0.089.)
 
     python3 scripts/placement_quality.py [--placements K] [--out DIR] [-- extra sssrig rig options]
 
