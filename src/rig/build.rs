@@ -1,7 +1,7 @@
 //! The whole main job in the library: a model → its solid → SSS → joint tree → weights → [`Rig`].
 
 use super::tree::{
-    joint_names, joint_tree, rest_rotations, with_branch_roots, with_branch_tips, JointTree,
+    joint_names, joint_tree, rest_rotations, with_branch_roots, with_branch_tips, JointTree, RootAt,
 };
 use super::weights::{welded_weights, Binding, WeightOptions};
 use super::{Joint, Rig, VertexWeights, MAX_INFLUENCES};
@@ -51,7 +51,7 @@ pub struct RigReport {
     /// How the solid was made.
     pub solid: String,
     /// Where the root was put: beside the `stump` (the flat cut of an asset cut off a larger
-    /// body, [`stump`]) or nearest the `centre of mass`.
+    /// body, [`stump`]) or at the hips, by the `centre of mass` ([`RootAt`]).
     pub root: String,
     /// Final components.
     pub components: usize,
@@ -108,14 +108,14 @@ pub fn auto_rig_with(
     let skeleton = result.skeleton();
     let decomposition = &result.decomposition;
     let min_bone = opts.min_bone_length * diagonal;
-    let (root_near, root) = match stump(&model.mesh) {
-        Some(cut) => (cut.centroid, "stump"),
+    let (root_at, root) = match stump(&model.mesh) {
+        Some(cut) => (RootAt::Stump(cut.centroid), "stump"),
         None => (
-            decomposition.centre_of_mass(&skeleton.parts),
+            RootAt::Hips(decomposition.centre_of_mass(&skeleton.parts)),
             "centre of mass",
         ),
     };
-    let tree = joint_tree(skeleton, min_bone, root_near);
+    let tree = joint_tree(skeleton, min_bone, root_at);
     let tree = with_branch_tips(tree, min_bone, |p| {
         let c = &decomposition.parts[p].component;
         (&c.positions[..], &c.triangles[..])

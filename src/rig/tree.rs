@@ -47,10 +47,8 @@ struct Edge {
 /// Builds the joint tree of `s`. Nodes joined by bones shorter than `min_bone` are merged into
 /// groups about `min_bone` wide at most (opening centroids keep their place: joints belong where
 /// parts meet); cycles are broken by keeping a maximum spanning tree by strength; separate pieces
-/// are linked at their closest joints; the root is the node nearest `root_near` ([`choose_root`]):
-/// the solid's centre of mass, or the stump of an asset cut off a larger body
-/// ([`crate::mesh::stump`]).
-pub fn joint_tree(s: &Skeleton, min_bone: f64, root_near: DVec3) -> JointTree {
+/// are linked at their closest joints; the root is placed as `root` asks ([`choose_root`]).
+pub fn joint_tree(s: &Skeleton, min_bone: f64, root: RootAt) -> JointTree {
     let (rep, positions) = merge_short(s, min_bone);
     let edges = merged_edges(s, &rep);
     let nodes: Vec<usize> = {
@@ -71,7 +69,7 @@ pub fn joint_tree(s: &Skeleton, min_bone: f64, root_near: DVec3) -> JointTree {
     let mut tree_edges: Vec<Edge> = kept.into_iter().map(|i| edges[i]).collect();
     link_pieces(&nodes, &positions, &mut tree_edges);
     let adjacency = adjacency(&tree_edges);
-    let root = choose_root(&nodes, &positions, root_near);
+    let root = choose_root(&nodes, &positions, root, min_bone);
     JointTree {
         broken,
         ..orient(root, &positions, &adjacency, &rep, s.joints.len())
@@ -519,18 +517,44 @@ fn adjacency(edges: &[Edge]) -> BTreeMap<usize, Vec<(usize, usize)>> {
     adj
 }
 
-/// The root: the node nearest `centre` (ties to the first). An animator's rig hangs the limbs
-/// from the hips, near the body's centre of mass, so that turning a spine joint turns the body
-/// above it and not the legs; the graph's own centre (the node least far from every other) lies
-/// in the torso's middle, and rooted there a character's spine ran downward to its legs. A hand
-/// cut off at its wrist is rooted at the wrist instead (`centre` is then the cut's centroid).
-fn choose_root(nodes: &[usize], positions: &[DVec3], centre: DVec3) -> usize {
+/// Where a rig's root goes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RootAt {
+    /// At the hips of a body with this centre of mass.
+    Hips(DVec3),
+    /// At the stump of an asset cut off a larger body (a hand cut off at its wrist), the cut's
+    /// centroid given ([`crate::mesh::stump`]).
+    Stump(DVec3),
+}
+
+/// The root. An animator's rig hangs the limbs from the hips, near the body's centre of mass, so
+/// that turning a spine joint turns the body above it and not the legs; the graph's own centre
+/// (the node least far from every other) lies in the torso's middle, and rooted there a
+/// character's spine ran downward to its legs. For [`RootAt::Hips`], of the nodes about as near
+/// the centre of mass as the nearest (within one shortest bone `min_bone` more), the lowest
+/// (glTF's up is +Y): the centre of mass of a standing body lies a little above its hips, and
+/// which spine node is nearest it changed with sub-voxel shifts of the proxy's lattice, rooting 0
+/// A.D.'s rig at its hip or one joint up (the README's placements table). For [`RootAt::Stump`],
+/// the node nearest the cut. Ties go to the first node.
+fn choose_root(nodes: &[usize], positions: &[DVec3], at: RootAt, min_bone: f64) -> usize {
+    let centre = match at {
+        RootAt::Hips(c) | RootAt::Stump(c) => c,
+    };
     let off = |n: usize| positions[n].distance(centre);
-    nodes
-        .iter()
-        .copied()
-        .min_by(|&a, &b| off(a).total_cmp(&off(b)).then(a.cmp(&b)))
-        .unwrap_or(0)
+    let Some(nearest) = first_least(nodes.iter().copied(), off) else {
+        return 0;
+    };
+    if let RootAt::Stump(_) = at {
+        return nearest;
+    }
+    let reach = off(nearest) + min_bone;
+    let near = nodes.iter().copied().filter(|&n| off(n) <= reach);
+    first_least(near, |n| positions[n].y).unwrap_or(nearest)
+}
+
+/// The node of least `key`, ties to the first.
+fn first_least(nodes: impl Iterator<Item = usize>, key: impl Fn(usize) -> f64) -> Option<usize> {
+    nodes.min_by(|&a, &b| key(a).total_cmp(&key(b)).then(a.cmp(&b)))
 }
 
 /// Numbers the joints breadth-first from the root (parents before children, children in node
@@ -766,7 +790,7 @@ mod tests {
             (0..21).map(|i| DVec3::X * (0.25 * i as f64)).collect(),
             (1..21).map(|i| [i - 1, i]).collect(),
         );
-        let t = joint_tree(&s, 1.0, DVec3::ZERO);
+        let t = joint_tree(&s, 1.0, RootAt::Hips(DVec3::ZERO));
         assert!(t.positions.len() >= 3, "{:?}", t.positions);
         for (v, &j) in t.joint_of_node.iter().enumerate() {
             assert!(s.joints[v].distance(t.positions[j]) < 1.0, "node {v}");
@@ -777,6 +801,33 @@ mod tests {
     }
 
     #[test]
+    fn a_body_is_rooted_at_its_hips_and_a_stump_at_its_cut() {
+        // Hips at the origin with a leg down each side, a spine node 0.6 up, a chest 1.2 up: the
+        // centre of mass 0.35 up is nearer the spine node (0.25) than the hips (0.35), both
+        // within a shortest bone (0.3) of the nearest.
+        let s = skeleton(
+            vec![
+                DVec3::ZERO,
+                DVec3::new(-0.3, -1.0, 0.0),
+                DVec3::new(0.3, -1.0, 0.0),
+                DVec3::Y * 0.6,
+                DVec3::Y * 1.2,
+            ],
+            vec![[0, 1], [0, 2], [0, 3], [3, 4]],
+        );
+        let centre = DVec3::Y * 0.35;
+        let hips = joint_tree(&s, 0.3, RootAt::Hips(centre));
+        assert_eq!(hips.positions[0], DVec3::ZERO, "{:?}", hips.positions);
+        assert_eq!(hips.parents[0], None);
+        // Further than a shortest bone beyond the nearest, the hips are not reached.
+        let far = joint_tree(&s, 0.05, RootAt::Hips(centre));
+        assert_eq!(far.positions[0], DVec3::Y * 0.6);
+        // A stump's root is the node nearest its cut.
+        let stump = joint_tree(&s, 0.3, RootAt::Stump(centre));
+        assert_eq!(stump.positions[0], DVec3::Y * 0.6);
+    }
+
+    #[test]
     fn a_cluster_of_close_nodes_is_one_joint() {
         // A centre and four nodes 0.3 round it, the minimum 1.
         let around = [DVec3::X, DVec3::Y, -DVec3::X, -DVec3::Z].map(|d| d * 0.3);
@@ -784,7 +835,7 @@ mod tests {
             std::iter::once(DVec3::ZERO).chain(around).collect(),
             (1..5).map(|i| [0, i]).collect(),
         );
-        let t = joint_tree(&s, 1.0, DVec3::ZERO);
+        let t = joint_tree(&s, 1.0, RootAt::Hips(DVec3::ZERO));
         assert_eq!(t.positions.len(), 1, "{:?}", t.positions);
     }
 
@@ -843,7 +894,7 @@ mod tests {
     fn a_cycle_made_by_a_hand_on_a_hip_is_broken_at_the_contact_not_at_the_wrist() {
         // The contact (0.003) is larger than the wrist (0.001).
         let s = hand_on_hip(0.003);
-        let t = joint_tree(&s, 1e-3, DVec3::ZERO);
+        let t = joint_tree(&s, 1e-3, RootAt::Hips(DVec3::ZERO));
         // The hand's way to the root runs up its arm, not through the hip.
         let (hand, hip) = (t.joint_of_node[3], t.joint_of_node[4]);
         let mut j = hand;
@@ -862,7 +913,7 @@ mod tests {
         // the pelvis (0.03) instead of the wrist (0.001) saves branch joints, but hangs the chest
         // or a leg from the hand.
         let s = hand_on_hip(0.06);
-        let t = joint_tree(&s, 1e-3, DVec3::ZERO);
+        let t = joint_tree(&s, 1e-3, RootAt::Hips(DVec3::ZERO));
         let hand = t.joint_of_node[3];
         for part in [1, 4] {
             let mut j = t.joint_of_node[part];
