@@ -108,12 +108,9 @@ pub fn auto_rig_with(
     let skeleton = result.skeleton();
     let decomposition = &result.decomposition;
     let min_bone = opts.min_bone_length * diagonal;
-    let (root_at, root) = match stump(&model.mesh) {
-        Some(cut) => (RootAt::Stump(cut.centroid), "stump"),
-        None => (
-            RootAt::Hips(decomposition.centre_of_mass(&skeleton.parts)),
-            "centre of mass",
-        ),
+    let root_at = match stump(&model.mesh) {
+        Some(cut) => RootAt::Stump(cut.centroid),
+        None => RootAt::Hips(decomposition.centre_of_mass(&skeleton.parts)),
     };
     let tree = joint_tree(skeleton, min_bone, root_at);
     let tree = with_branch_tips(tree, min_bone, |p| {
@@ -131,7 +128,7 @@ pub fn auto_rig_with(
     let rig = assemble(model, &tree, &welded, opts.max_influences)?;
     lap("weights", &mut report);
     report.solid = format!("{:?}", solid.kind);
-    report.root = root.into();
+    report.root = root_at.label().into();
     report.components = skeleton.parts.len();
     report.joints = rig.joints.len();
     report.leaves = rig.children().iter().filter(|c| c.is_empty()).count();

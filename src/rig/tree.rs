@@ -527,6 +527,16 @@ pub enum RootAt {
     Stump(DVec3),
 }
 
+impl RootAt {
+    /// What [`super::build::RigReport`] says of it: `centre of mass` or `stump`.
+    pub fn label(self) -> &'static str {
+        match self {
+            RootAt::Hips(_) => "centre of mass",
+            RootAt::Stump(_) => "stump",
+        }
+    }
+}
+
 /// The root. An animator's rig hangs the limbs from the hips, near the body's centre of mass, so
 /// that turning a spine joint turns the body above it and not the legs; the graph's own centre
 /// (the node least far from every other) lies in the torso's middle, and rooted there a
