@@ -40,7 +40,8 @@ pub struct Model {
 
 impl Model {
     /// Reads a `.glb` or `.gltf` file and welds its scene into one mesh (vertices closer than
-    /// [`mesh::DEFAULT_WELD_TOLERANCE`] of the bounding-box diagonal merge).
+    /// [`mesh::DEFAULT_WELD_TOLERANCE`] of the bounding-box diagonal merge, and split seams are
+    /// zipped: [`mesh::zip::zip_seams`]).
     pub fn load(path: &Path) -> Result<Model> {
         let asset = gltf_io::load(path)?;
         Model::from_asset(asset)
@@ -54,6 +55,7 @@ impl Model {
             &scene.triangles,
             mesh::DEFAULT_WELD_TOLERANCE,
         )?;
+        let (mesh, _) = mesh::zip::zip_seams(&mesh)?;
         if mesh.bbox().diagonal() <= 0.0 {
             return Err(Error::BadGeometry("the model has zero size".into()));
         }

@@ -1,8 +1,8 @@
 //! The closed solid that SSS decomposes, made from a real mesh (issue: "real meshes are not
 //! closed"): the mesh itself when it is a clean closed surface, the mesh with its small holes
-//! filled when that is enough, and otherwise a watertight voxel proxy. Shells inside or touching
-//! others (eyes in a head) merge into the solid around them in the proxy; free-floating shells
-//! stay separate solids.
+//! filled when that is enough, either of these once the shells inside its closed shells (eyes in
+//! a head) are left out, and otherwise a watertight voxel proxy. In the proxy, shells inside or
+//! touching others merge into the solid around them; free-floating shells stay separate solids.
 
 use crate::acd::component::Component;
 use crate::error::Result;
@@ -11,16 +11,20 @@ use crate::mesh::denoise::{denoise, DenoiseOptions};
 use crate::mesh::pca::principal_frame;
 use crate::mesh::perturb::mapped;
 use crate::mesh::proxy::{watertight_proxy, ProxyOptions};
+use crate::mesh::winding::winding_number_of;
 use crate::mesh::{topology, Aabb, Mesh, MeshFacts};
 use glam::DVec3;
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// How the solid was made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum SolidKind {
-    /// The input mesh, already a clean closed surface.
+    /// The input mesh, already a clean closed surface (but for any shells inside its closed
+    /// shells, which are left out).
     Exact,
-    /// The input mesh with its holes filled (each by a fan around the hole's centroid).
+    /// The input mesh with its holes filled (each by a fan around the hole's centroid), shells
+    /// inside its closed shells left out.
     HolesFilled {
         /// Holes filled.
         holes: usize,
@@ -88,19 +92,15 @@ impl Solid {
 
 /// Makes the solid of `mesh`.
 pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
-    let facts = mesh.facts();
-    let small = mesh.triangles().len() <= opts.max_exact_triangles;
-    if small && clean(&facts) && closed_shells_apart(mesh) {
-        return finish(smoothed(mesh.clone(), opts)?, SolidKind::Exact, true);
-    }
-    if small && facts.non_manifold_edges == 0 && facts.orientable {
-        if let Some((filled, holes)) = fill_holes(mesh, opts.max_hole * mesh.size()) {
-            if clean(&filled.facts()) && closed_shells_apart(&filled) {
-                return finish(
-                    smoothed(filled, opts)?,
-                    SolidKind::HolesFilled { holes },
-                    true,
-                );
+    if mesh.triangles().len() <= opts.max_exact_triangles {
+        if let Some(solid) = closed_as_it_is(mesh.clone(), opts, true)? {
+            return Ok(solid);
+        }
+        // Eyes, teeth and a tongue inside a closed head add no volume: without them the surface
+        // may be closed as it is (the rig binds them to the nearest solid surface).
+        if let Some(body) = without_inner_shells(mesh) {
+            if let Some(solid) = closed_as_it_is(body, opts, false)? {
+                return Ok(solid);
             }
         }
     }
@@ -121,6 +121,29 @@ pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
         },
         false,
     )
+}
+
+/// The solid of `mesh` itself when it is a clean closed surface whose shells lie apart, or is one
+/// once its small holes are filled; `None` otherwise. `shares_vertices`: `mesh`'s vertices are the
+/// input's.
+fn closed_as_it_is(
+    mesh: Mesh,
+    opts: &SolidOptions,
+    shares_vertices: bool,
+) -> Result<Option<Solid>> {
+    let facts = mesh.facts();
+    if clean(&facts) && closed_shells_apart(&mesh) {
+        return finish(smoothed(mesh, opts)?, SolidKind::Exact, shares_vertices).map(Some);
+    }
+    if facts.non_manifold_edges == 0 && facts.orientable {
+        if let Some((filled, holes)) = fill_holes(&mesh, opts.max_hole * mesh.size()) {
+            if clean(&filled.facts()) && closed_shells_apart(&filled) {
+                let kind = SolidKind::HolesFilled { holes };
+                return finish(smoothed(filled, opts)?, kind, shares_vertices).map(Some);
+            }
+        }
+    }
+    Ok(None)
 }
 
 /// `mesh` with its surface noise filtered out ([`denoise`]) when the options ask for it; the proxy
@@ -206,6 +229,54 @@ fn fill_holes(mesh: &Mesh, max: f64) -> Option<(Mesh, usize)> {
     Mesh::new(positions, triangles).ok().map(|m| (m, count))
 }
 
+/// `mesh` without the shells that lie inside its closed shells (eyes, teeth, a tongue in a head):
+/// a shell goes when at least half of its vertices (of up to [`INNER_SAMPLES`] spread over it) lie
+/// inside another shell that is closed and consistently oriented (winding number above ½).
+/// `None` when no shell goes, or the mesh has more than [`MAX_INNER_SHELLS`] shells (the test costs
+/// samples × triangles).
+fn without_inner_shells(mesh: &Mesh) -> Option<Mesh> {
+    let (label, count) = topology::shells(mesh.triangles(), &mesh.edges());
+    if !(2..=MAX_INNER_SHELLS).contains(&count) {
+        return None;
+    }
+    let mut shells: Vec<Vec<[u32; 3]>> = vec![Vec::new(); count];
+    for (tri, &s) in mesh.triangles().iter().zip(&label) {
+        shells[s as usize].push(*tri);
+    }
+    let closed: Vec<bool> = (shells.iter())
+        .map(|t| (topology::edges(t).edges.iter()).all(|e| e.triangles == 2 && e.forward == 1))
+        .collect();
+    let p = mesh.positions();
+    let inner: Vec<bool> = (0..count)
+        .into_par_iter()
+        .map(|s| {
+            let mut verts: Vec<u32> = shells[s].iter().flatten().copied().collect();
+            verts.sort_unstable();
+            verts.dedup();
+            let step = verts.len().div_ceil(INNER_SAMPLES);
+            let sample: Vec<DVec3> = verts.iter().step_by(step).map(|&v| p[v as usize]).collect();
+            let inside = |q: DVec3| {
+                (0..count)
+                    .any(|o| o != s && closed[o] && winding_number_of(p, &shells[o], q).abs() > 0.5)
+            };
+            2 * sample.iter().filter(|&&q| inside(q)).count() >= sample.len()
+        })
+        .collect();
+    if !inner.contains(&true) {
+        return None;
+    }
+    let kept = (0..count)
+        .filter(|&s| !inner[s])
+        .flat_map(|s| shells[s].iter().copied());
+    Mesh::new(p.to_vec(), kept.collect()).ok()
+}
+
+/// How many vertices of a shell [`without_inner_shells`] tests.
+const INNER_SAMPLES: usize = 32;
+
+/// Above this many shells [`without_inner_shells`] does not look for inner ones.
+const MAX_INNER_SHELLS: usize = 64;
+
 /// One component per shell of a closed mesh, origins numbered as the mesh's vertices.
 fn split_shells(mesh: &Mesh) -> Result<Vec<Component>> {
     let edges = mesh.edges();
@@ -232,4 +303,48 @@ fn split_shells(mesh: &Mesh) -> Result<Vec<Component>> {
         }
     }
     Ok(shells)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes::cuboid;
+
+    /// A unit box with, as shells of their own, a closed small box inside it and an open one (a
+    /// box without its top) inside or beside it.
+    fn box_with_eyes(open_inside: bool) -> Mesh {
+        let (mut p, mut t) = cuboid(DVec3::ZERO, DVec3::ONE);
+        let mut add = |(q, s): (Vec<DVec3>, Vec<[u32; 3]>), drop_last: usize| {
+            let n = p.len() as u32;
+            p.extend(q);
+            t.extend(s[..s.len() - drop_last].iter().map(|f| f.map(|v| v + n)));
+        };
+        add(cuboid(DVec3::splat(0.2), DVec3::splat(0.3)), 0);
+        let x = if open_inside { 0.6 } else { 1.5 };
+        add(
+            cuboid(DVec3::new(x, 0.6, 0.6), DVec3::new(x + 0.1, 0.7, 0.7)),
+            2,
+        );
+        Mesh::new(p, t).unwrap()
+    }
+
+    #[test]
+    fn shells_inside_a_closed_shell_are_left_out_of_its_solid() {
+        let s = solid(&box_with_eyes(true), &SolidOptions::default()).unwrap();
+        assert_eq!(s.kind, SolidKind::Exact);
+        assert!(
+            !s.shares_vertices,
+            "the input's vertices are not all the solid's"
+        );
+        assert_eq!(s.shells.len(), 1);
+        assert!((s.shells[0].volume() - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_shell_outside_stays() {
+        // The open box beside the big one is kept (its hole filled); the closed one inside goes.
+        let s = solid(&box_with_eyes(false), &SolidOptions::default()).unwrap();
+        assert_eq!(s.kind, SolidKind::HolesFilled { holes: 1 });
+        assert_eq!(s.shells.len(), 2);
+    }
 }

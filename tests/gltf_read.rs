@@ -7,7 +7,7 @@ mod common;
 use common::builder::*;
 use common::shapes::{self, Shape};
 use serde_json::json;
-use sssrig::mesh::MeshFacts;
+use sssrig::mesh::{Mesh, MeshFacts, DEFAULT_WELD_TOLERANCE};
 use std::path::Path;
 
 const EPS: f64 = 1e-5;
@@ -548,7 +548,11 @@ fn samples_match_the_corpus_facts() {
         serde_json::from_slice(&std::fs::read(common::sample("corpus.json")).unwrap()).unwrap();
     for entry in corpus.as_array().unwrap() {
         let name = entry["file"].as_str().unwrap();
-        let f = facts(&common::sample(name));
+        // The corpus welds by position alone; `Model` zips split seams too (`mesh::zip`).
+        let model = sssrig::Model::load(&common::sample(name)).unwrap();
+        let (positions, triangles) = (&model.scene.positions, &model.scene.triangles);
+        let welded = Mesh::welded(positions, triangles, DEFAULT_WELD_TOLERANCE).unwrap();
+        let f = welded.facts();
         assert_eq!(
             f.triangles as u64,
             entry["tris"].as_u64().unwrap(),
@@ -590,5 +594,28 @@ fn samples_match_the_corpus_facts() {
                 "{name} bbox axis {k}"
             );
         }
+    }
+}
+
+#[test]
+fn pieces_modelled_apart_are_zipped_at_their_seams() {
+    // 0 A.D.'s feet are shells of their own whose rims lie up to 1e-4 of the diagonal from its
+    // legs' (farther than welding merges); BCN's head, shirt and trousers likewise. Zipped, 0 A.D.
+    // is one shell with one hole (a slit on the crown) and BCN's body one closed shell (its eyes
+    // and teeth stay shells of their own).
+    let oad = facts(&common::sample("0ad_m_naked.glb"));
+    assert_eq!((oad.shells, oad.boundary_loops), (1, 1));
+    let bcn = facts(&common::sample("bcn_epileptic.glb"));
+    assert_eq!((bcn.shells, bcn.boundary_loops), (4, 3));
+    let body = bcn.shell_list.iter().max_by_key(|s| s.triangles).unwrap();
+    assert!(body.closed, "BCN's body is closed once zipped");
+    assert_eq!(
+        body.triangles,
+        1966 + 1724 + 1124,
+        "shirt, head and trousers"
+    );
+    for f in [&oad, &bcn] {
+        assert_eq!(f.non_manifold_edges, 0);
+        assert!(f.orientable);
     }
 }

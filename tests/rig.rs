@@ -239,13 +239,14 @@ fn turning_the_shoulder_moves_that_arm_and_no_other_limb() {
 
 #[test]
 fn the_head_of_a_character_turns_without_its_arms() {
-    // 0 A.D.'s head is one bone from its chest junction, where the arms leave too (its head and
-    // chest are one part): the joint that carries the top of the head must not carry the hands.
+    // 0 A.D.'s head and chest are one part, whose chain ends at the junction where the arms
+    // leave; the head is a dead end past it. Turning the head's limb, from the joint where it
+    // leaves the junction, must turn the top of the head and no hand.
     let (model, rig) = rig_of("0ad_m_naked", &RigOptions::default());
     let pts = &model.scene.positions;
     let bbox = bounds(pts);
     let crown = |p: &DVec3| p.y > bbox.max.y - 0.03 * (bbox.max.y - bbox.min.y);
-    let k = dominant_joint(pts, &rig, &crown);
+    let k = limb_root(&rig, dominant_joint(pts, &rig, &crown));
     let moved = posed(&model, &rig, k, DQuat::from_rotation_x(45f64.to_radians()));
     let hand = |p: &DVec3| p.x.abs() > 0.8 * bbox.max.x.max(-bbox.min.x);
     let hands = moved_range(pts, &moved, &hand).1;
@@ -318,12 +319,20 @@ fn a_hand_cut_off_at_its_wrist_turns_about_its_wrist() {
 
 #[test]
 fn a_hand_resting_on_the_hip_is_skinned_to_its_arm_or_the_hip_not_a_blend() {
-    // BCN's left hand touches its hip; the proxy fuses them and the rig breaks that cycle at the
-    // contact. The skin must not blend across the contact: around the hand, each vertex follows
-    // the arm wholly or not at all. The arm is the limb of the joint that most weighs the skin
-    // round the lower body's outermost point, the left wrist (the region round the hand holds more
-    // thigh than hand, so its own dominant joint is the thigh's).
-    let (model, rig) = rig_of("bcn_epileptic", &RigOptions::default());
+    // BCN's left hand touches its hip; a proxy fuses them (BCN's own surface, zipped, is closed
+    // and needs none, so one is asked for here, as any asset whose surface is not closed gets) and
+    // the rig breaks that cycle at the contact. The skin must not blend across the contact: around
+    // the hand, each vertex follows the arm wholly or not at all. The arm is the limb of the joint
+    // that most weighs the skin round the lower body's outermost point, the left wrist (the region
+    // round the hand holds more thigh than hand, so its own dominant joint is the thigh's).
+    let mut proxy = RigOptions::default();
+    proxy.solid.max_exact_triangles = 0;
+    // Welded by position alone, its split seams left open: the proxy this test was written for
+    // (zipped, the seams change it, as a lattice shift does).
+    let mut model = Model::load(&sample("bcn_epileptic.glb")).unwrap();
+    let (p, t) = (&model.scene.positions, &model.scene.triangles);
+    model.mesh = sssrig::mesh::Mesh::welded(p, t, sssrig::mesh::DEFAULT_WELD_TOLERANCE).unwrap();
+    let rig = auto_rig(&model, &proxy).unwrap().rig;
     let pts = &model.scene.positions;
     let bbox = bounds(pts);
     let (lo, hi) = (bbox.min, bbox.max);

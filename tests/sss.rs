@@ -6,7 +6,7 @@ use sssrig::mesh::{perturb, Mesh};
 use sssrig::shapes;
 use sssrig::skeleton::compare::distances;
 use sssrig::skeleton::{Method, Skeleton};
-use sssrig::solid::{solid, SolidOptions};
+use sssrig::solid::{solid, SolidKind, SolidOptions};
 use sssrig::sss::{sss, SssOptions, SssResult};
 
 fn run(mesh: &Mesh, opts: &SssOptions) -> SssResult {
@@ -65,19 +65,34 @@ fn the_torus_gets_a_cycle() {
         .all(|&p| r.decomposition.parts[p].genus == 0));
 }
 
+/// A sample's mesh welded by position alone, its split seams left open (this proxy is the one
+/// the tests below were written for; zipped, the seams change it, as a lattice shift does).
+fn unzipped(name: &str) -> Mesh {
+    let model = sssrig::Model::load(&sample(name)).unwrap();
+    let (p, t) = (&model.scene.positions, &model.scene.triangles);
+    Mesh::welded(p, t, sssrig::mesh::DEFAULT_WELD_TOLERANCE).unwrap()
+}
+
 #[test]
 fn a_character_keeps_a_cycle_per_handle() {
     // The BCN character's left arm touches its side: the hand rests on the hip and the forearm
-    // lies within a voxel or two of the waist. The proxy plugs the narrow tunnel between forearm
-    // and waist (genus 2 without the plug, depending on the lattice's placement) and keeps the
-    // ring through the arm: genus 1. Its first cut opens the ring through the hip, and later cuts
+    // lies within a voxel or two of the waist. Its own surface keeps them apart (its solid is
+    // that surface, zipped, without its eyes and teeth), but a proxy made of it, as of any asset
+    // whose surface is not closed, fuses them: it plugs the narrow tunnel between forearm and
+    // waist (genus 2 without the plug, depending on the lattice's placement) and keeps the ring
+    // through the arm: genus 1. Its first cut opens the ring through the hip, and later cuts
     // split that cap; the cycle must stay at the hip, not be given up for the hand's touch.
-    let model = sssrig::Model::load(&sample("bcn_epileptic")).unwrap();
-    let s = solid(&model.mesh, &Default::default()).unwrap();
+    let mesh = unzipped("bcn_epileptic");
+    let proxy = SolidOptions {
+        max_exact_triangles: 0,
+        ..Default::default()
+    };
+    let s = solid(&mesh, &proxy).unwrap();
+    assert!(matches!(s.kind, SolidKind::Proxy { .. }));
     let genus: u32 = s.shells.iter().map(|c| c.genus()).sum();
     assert_eq!(genus, 1);
     let r = sss(
-        s.decomposition(model.mesh.size()).unwrap(),
+        s.decomposition(mesh.size()).unwrap(),
         &SssOptions::default(),
     )
     .unwrap();
@@ -190,6 +205,7 @@ fn a_turned_copy_of_a_proxy_character_gets_the_turned_proxy() {
         // collapse costs by rounding, so the two simplified proxies can differ by a collapse).
         let raw = SolidOptions {
             simplify: 0.0,
+            max_exact_triangles: 0,
             ..Default::default()
         };
         let (a, b) = (
@@ -363,12 +379,13 @@ fn cut_area(d: &sssrig::acd::Decomposition, p: usize) -> Option<f64> {
 
 #[test]
 fn an_opened_ring_is_cut_across_not_down_the_body() {
-    // At these lattice placements BCN's proxy fuses a hand to a hip (a handle); once the handle is
+    // At these lattice placements BCN's proxy (asked for: its own surface, zipped, is closed)
+    // fuses a hand to a hip (a handle); once the handle is
     // opened, the ring it leaves was cut near the point farthest from its cap, the top of the
     // head, where the only planes that part the ring's two sides run down the whole body: cuts of
     // 0.97 to 1.04 vol^(2/3) of the solid. Cut where the ring is narrowest, they are limbs' and
     // the torso's cross-sections.
-    let model = sssrig::Model::load(&sample("bcn_epileptic")).unwrap();
+    let mesh = unzipped("bcn_epileptic");
     let placements = [
         [0.3192, 0.171, 0.0497],
         [0.9575, 0.5131, 0.1491],
@@ -376,9 +393,12 @@ fn an_opened_ring_is_cut_across_not_down_the_body() {
         [0.9684, 0.8946, 0.1958],
     ];
     for offset in placements {
-        let mut opts = SolidOptions::default();
+        let mut opts = SolidOptions {
+            max_exact_triangles: 0,
+            ..Default::default()
+        };
         opts.proxy.offset = offset;
-        let d = run_with(&model.mesh, &opts, &SssOptions::default()).decomposition;
+        let d = run_with(&mesh, &opts, &SssOptions::default()).decomposition;
         let whole = d.parts[0].measure.volume.powf(2.0 / 3.0);
         let widest = (0..d.parts.len())
             .filter_map(|p| cut_area(&d, p))

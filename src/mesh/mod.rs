@@ -16,6 +16,7 @@ pub mod stump;
 pub mod topology;
 pub mod weld;
 pub mod winding;
+pub mod zip;
 
 use crate::error::{Error, Result};
 use glam::DVec3;

@@ -76,7 +76,7 @@ pub fn any_within(positions: &[DVec3], tolerance: f64) -> bool {
 }
 
 /// The 27 cells around `k` (wrapping at the integer range's ends, which no finite model reaches).
-fn neighbour_cells(k: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
+pub(crate) fn neighbour_cells(k: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
     (0..27).map(move |i| {
         let d = [i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1];
         [

@@ -3,9 +3,10 @@
 
 use super::axis::{clip, principal_axis, Line};
 use super::matching::{optimal_matching, MatchWeights};
+use crate::acd::component::SURFACE;
 use crate::acd::section::{inside, signed_area, Plane, Region, Section};
 use crate::acd::Component;
-use crate::mesh::geometry::{first_crossing, outward_planes};
+use crate::mesh::geometry::{first_crossing, outward_planes, segment_triangle};
 use crate::mesh::pca::{symmetric_eigenvectors, weighted_covariance};
 use crate::mesh::proxy::band::closest_point;
 use crate::mesh::topology::Edges;
@@ -134,6 +135,16 @@ pub struct Axis {
     pub half_length: f64,
     /// RMS distance of the hull's surface from the axis: how thick the part is.
     pub thickness: f64,
+}
+
+impl Axis {
+    /// The spacing of the axis points (half the axis's length if there is only one).
+    fn link(&self) -> f64 {
+        match self.ts.as_slice() {
+            [a, b, ..] => b - a,
+            _ => self.half_length,
+        }
+    }
 }
 
 /// PA(H_C) through the hull's centre of mass, clipped to the hull, and its k evenly spaced
@@ -303,7 +314,54 @@ fn by_axis(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
     nodes.extend(centred(&axis, &chain, shape));
     let mut bones: Vec<[usize; 2]> = (0..n).map(|o| [o, node_of(assigned[o], &chain)]).collect();
     bones.extend((1..chain.len()).map(|i| [n + i - 1, n + i]));
+    // A part that reaches out along its axis past the junction of its openings (a trunk's head
+    // past the shoulders) gets a dead end there, as a part whose openings all lie on one side of
+    // its centre does; a squat one does not (it would grow a spur across a wrist).
+    if !squat(&axis) {
+        for (end, node, sign) in [(lo, n, -1.0), (hi, n + chain.len() - 1, 1.0)] {
+            if !used.contains(&end) {
+                continue;
+            }
+            if let Some(q) = beyond(&axis, nodes[node], sign, shape) {
+                nodes.push(q);
+                bones.push([node, nodes.len() - 1]);
+            }
+        }
+    }
     LocalSkeleton { nodes, bones }
+}
+
+/// Where the part goes on past a chain end that openings meet (`from`, the end's node) along its
+/// axis (`sign` −1 towards the axis's start, +1 towards its end): the centroid of the
+/// cross-section half way to where the line from `from` along the axis leaves the part, when that
+/// is at least a link away (0 A.D.'s head, 0.51 past its shoulders' junction, links 0.41), the
+/// line leaves through the surface, not an opening's cap, and no opening lies ahead of `from`
+/// (there the part goes on into a neighbour, whose own skeleton serves it); `None` otherwise.
+/// This extends §4.1's rule (a chain whose matched points all lie on one side of the centre runs
+/// on to the axis's end) to chains with openings at both ends.
+fn beyond(axis: &Axis, from: DVec3, sign: f64, shape: &ComponentShape) -> Option<DVec3> {
+    let (c, link) = (shape.component, axis.link());
+    let dir = axis.line.direction * sign;
+    // An opening ahead: the part goes on into a neighbour, whose own skeleton serves it.
+    if shape.openings.iter().any(|&o| (o - from).dot(dir) > 0.0) {
+        return None;
+    }
+    let reach = 2.0 * axis.half_length + link;
+    let to = from + dir * reach;
+    let (exit, tag) = c
+        .triangles
+        .iter()
+        .zip(&c.tags)
+        .filter_map(|(t, &tag)| {
+            segment_triangle(from, to, t.map(|v| c.positions[v as usize])).map(|u| (u, tag))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))?;
+    let exit = exit * reach;
+    if exit < link || tag != SURFACE {
+        return None;
+    }
+    let p = from + dir * (0.5 * exit);
+    section_centre(shape, p, dir).or(Some(p))
 }
 
 /// The axis points `chain` moved to the centroid of the component's cross-section through each,
@@ -313,26 +371,26 @@ fn by_axis(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
 /// them; on a bent one (an arc, whose principal axis is a chord through empty space) it brings them
 /// back into the part. Cross-sections do not depend on how finely the surface is tessellated.
 fn centred(axis: &Axis, chain: &[usize], shape: &ComponentShape) -> Vec<DVec3> {
-    let (component, edges) = (shape.component, shape.edges);
-    let link = if axis.ts.len() > 1 {
-        axis.ts[1] - axis.ts[0]
-    } else {
-        axis.half_length
-    };
-    let eps =
-        1e-9 * Aabb::around(component.positions.iter().copied()).map_or(0.0, |b| b.diagonal());
+    let link = axis.link();
     chain
         .iter()
         .map(|&i| {
             let p = axis.points[i];
-            let plane = Plane::through(p, axis.line.direction);
-            Section::new(component, edges, plane, eps)
-                .ok()
-                .and_then(|s| section_centroid(&s, p))
-                .or_else(|| slab_centroid(axis, axis.ts[i], link, &component.positions))
+            section_centre(shape, p, axis.line.direction)
+                .or_else(|| slab_centroid(axis, axis.ts[i], link, &shape.component.positions))
                 .unwrap_or(p)
         })
         .collect()
+}
+
+/// The centroid of the region holding `p` (else the nearest) of the component's cross-section
+/// through `p` perpendicular to `normal`; `None` where the plane misses the component.
+fn section_centre(shape: &ComponentShape, p: DVec3, normal: DVec3) -> Option<DVec3> {
+    let c = shape.component;
+    let eps = 1e-9 * Aabb::around(c.positions.iter().copied()).map_or(0.0, |b| b.diagonal());
+    Section::new(c, shape.edges, Plane::through(p, normal), eps)
+        .ok()
+        .and_then(|s| section_centroid(&s, p))
 }
 
 /// The area centroid of the region of section `s` that holds `p` (else the nearest region): outer
