@@ -1,6 +1,7 @@
 //! How the watertight proxy's resolution drives the cost and the result of the decomposition, on
-//! the four open corpus characters in `samples/`: proxy triangles, seconds of the solid, of ACD with
-//! its defaults and of SSS with its defaults, and the parts and leaves each gives.
+//! the four corpus characters in `samples/` that are open as modelled (each made into a proxy):
+//! proxy triangles, seconds of the solid, of ACD with its defaults and of SSS with its defaults,
+//! and the parts and leaves each gives.
 //!
 //! ```sh
 //! cargo run --release --example proxy_resolution
@@ -22,7 +23,8 @@ fn main() {
             let mut so = sssrig::solid::SolidOptions::default();
             so.proxy.resolution = res;
             so.simplify = simplify;
-            // (every one of these four meshes is open, so the solid is the proxy)
+            // The proxy whatever the mesh (0 A.D. and BCN, zipped, are closed and need none).
+            so.max_exact_triangles = 0;
             let t = Instant::now();
             let s = sssrig::solid::solid(&model.mesh, &so).unwrap();
             let ts = t.elapsed().as_secs_f64();

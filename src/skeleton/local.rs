@@ -272,7 +272,8 @@ fn axis_only(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
 /// centre c, the chain is extended to the end of the axis on the other side; if P′ is c alone, to
 /// both ends — when the part reaches out along its axis (half its length at least twice its
 /// thickness, like the bar of the paper's Figure 4); a squat part whose openings all meet at c (a
-/// pelvis, a foot) keeps c alone, so it grows no spurs that are not limbs.
+/// pelvis, a foot) keeps c alone, so it grows no spurs that are not limbs. A chain with openings
+/// at both ends runs on past an end where openings meet when the part goes on there ([`beyond`]).
 fn by_axis(shape: &ComponentShape, p: &LocalParams) -> LocalSkeleton {
     let Some(axis) = axis_points(shape, p.min_link) else {
         return by_centroid(shape);
