@@ -55,7 +55,7 @@ impl Model {
             &scene.triangles,
             mesh::DEFAULT_WELD_TOLERANCE,
         )?;
-        let (mesh, _) = mesh::zip::zip_seams(&mesh)?;
+        let (mesh, _) = mesh::zip::zip_seams(mesh)?;
         if mesh.bbox().diagonal() <= 0.0 {
             return Err(Error::BadGeometry("the model has zero size".into()));
         }

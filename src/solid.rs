@@ -93,13 +93,13 @@ impl Solid {
 /// Makes the solid of `mesh`.
 pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
     if mesh.triangles().len() <= opts.max_exact_triangles {
-        if let Some(solid) = closed_as_it_is(mesh.clone(), opts, true)? {
+        if let Some(solid) = closed_as_it_is(mesh, opts, true)? {
             return Ok(solid);
         }
         // Eyes, teeth and a tongue inside a closed head add no volume: without them the surface
         // may be closed as it is (the rig binds them to the nearest solid surface).
         if let Some(body) = without_inner_shells(mesh) {
-            if let Some(solid) = closed_as_it_is(body, opts, false)? {
+            if let Some(solid) = closed_as_it_is(&body, opts, false)? {
                 return Ok(solid);
             }
         }
@@ -127,16 +127,21 @@ pub fn solid(mesh: &Mesh, opts: &SolidOptions) -> Result<Solid> {
 /// once its small holes are filled; `None` otherwise. `shares_vertices`: `mesh`'s vertices are the
 /// input's.
 fn closed_as_it_is(
-    mesh: Mesh,
+    mesh: &Mesh,
     opts: &SolidOptions,
     shares_vertices: bool,
 ) -> Result<Option<Solid>> {
     let facts = mesh.facts();
-    if clean(&facts) && closed_shells_apart(&mesh) {
-        return finish(smoothed(mesh, opts)?, SolidKind::Exact, shares_vertices).map(Some);
+    if clean(&facts) && closed_shells_apart(mesh) {
+        return finish(
+            smoothed(mesh.clone(), opts)?,
+            SolidKind::Exact,
+            shares_vertices,
+        )
+        .map(Some);
     }
     if facts.non_manifold_edges == 0 && facts.orientable {
-        if let Some((filled, holes)) = fill_holes(&mesh, opts.max_hole * mesh.size()) {
+        if let Some((filled, holes)) = fill_holes(mesh, opts.max_hole * mesh.size()) {
             if clean(&filled.facts()) && closed_shells_apart(&filled) {
                 let kind = SolidKind::HolesFilled { holes };
                 return finish(smoothed(filled, opts)?, kind, shares_vertices).map(Some);

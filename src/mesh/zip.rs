@@ -22,13 +22,13 @@ pub const ZIP_DIAGONAL: f64 = 2e-3;
 pub const ZIP_EDGE: f64 = 0.25;
 
 /// `mesh` with its split seams zipped, and how many vertices the zip removed (0 returns the mesh as
-/// it was). Boundary vertices (on an edge of one triangle) are merged, transitively, with every
+/// it was, without a copy). Boundary vertices (on an edge of one triangle) are merged, transitively, with every
 /// boundary vertex within [`ZIP_DIAGONAL`] of the diagonal and [`ZIP_EDGE`] of the shortest
 /// boundary edge at either one, at the mean of their positions; the map back to the original
 /// vertices follows. The zip is not made (the mesh comes back as it was) when it would collapse a
 /// triangle or add a non-manifold edge: then the seams are not alike on both sides, and the proxy
 /// deals with them. A hash grid finds the pairs in expected O(n).
-pub fn zip_seams(mesh: &Mesh) -> Result<(Mesh, usize)> {
+pub fn zip_seams(mesh: Mesh) -> Result<(Mesh, usize)> {
     let edges = mesh.edges();
     let p = mesh.positions();
     // The shortest boundary edge at each boundary vertex (infinite elsewhere).
@@ -41,7 +41,7 @@ pub fn zip_seams(mesh: &Mesh) -> Result<(Mesh, usize)> {
     }
     let cell = ZIP_DIAGONAL * mesh.bbox().diagonal();
     if cell <= 0.0 {
-        return Ok((mesh.clone(), 0));
+        return Ok((mesh, 0));
     }
     let key = |q: DVec3| (q / cell).floor().as_i64vec3().to_array();
     let mut grid: FxHashMap<[i64; 3], Vec<u32>> = FxHashMap::default();
@@ -64,7 +64,7 @@ pub fn zip_seams(mesh: &Mesh) -> Result<(Mesh, usize)> {
         }
     }
     if zipped == 0 {
-        return Ok((mesh.clone(), 0));
+        return Ok((mesh, 0));
     }
     let root: Vec<u32> = (0..p.len() as u32).map(|v| groups.find(v)).collect();
     let triangles: Vec<[u32; 3]> = mesh
@@ -76,11 +76,11 @@ pub fn zip_seams(mesh: &Mesh) -> Result<(Mesh, usize)> {
         .iter()
         .any(|t| t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
     {
-        return Ok((mesh.clone(), 0));
+        return Ok((mesh, 0));
     }
     let non_manifold = |e: &topology::Edges| e.edges.iter().filter(|e| e.triangles > 2).count();
     if non_manifold(&topology::edges(&triangles)) > non_manifold(&edges) {
-        return Ok((mesh.clone(), 0));
+        return Ok((mesh, 0));
     }
     // Each group at its mean position (the root's slot; other slots stay unused and are dropped).
     let mut sum = vec![DVec3::ZERO; p.len()];
@@ -135,7 +135,7 @@ mod tests {
 
     #[test]
     fn a_split_seam_is_zipped_and_the_map_follows() {
-        let (zipped, removed) = zip_seams(&two_squares(1e-4)).unwrap();
+        let (zipped, removed) = zip_seams(two_squares(1e-4)).unwrap();
         assert_eq!(removed, 2);
         assert_eq!(zipped.positions().len(), 6);
         let edges = zipped.edges();
@@ -151,12 +151,12 @@ mod tests {
     #[test]
     fn rims_apart_or_across_a_narrow_hole_stay_open() {
         assert_eq!(
-            zip_seams(&two_squares(0.0)).unwrap().1,
+            zip_seams(two_squares(0.0)).unwrap().1,
             2,
             "coincident rims zip"
         );
         // 0.3 apart: beyond 2e-3 of the diagonal (2.2).
-        assert_eq!(zip_seams(&two_squares(0.3)).unwrap().1, 0);
+        assert_eq!(zip_seams(two_squares(0.3)).unwrap().1, 0);
         // A sliver 0.004 wide whose short sides are 0.004 long: its long sides are within the
         // diagonal's bound of each other but not within a quarter of an edge.
         let sliver = Mesh::new(
@@ -170,7 +170,7 @@ mod tests {
             vec![[0, 1, 2], [0, 2, 3], [3, 2, 4]],
         )
         .unwrap();
-        assert_eq!(zip_seams(&sliver).unwrap().1, 0);
+        assert_eq!(zip_seams(sliver).unwrap().1, 0);
     }
 
     #[test]
@@ -189,7 +189,7 @@ mod tests {
             triangles.push([n, n + 1, n + 2]);
         }
         let m = Mesh::new(positions, triangles).unwrap();
-        let (same, removed) = zip_seams(&m).unwrap();
+        let (same, removed) = zip_seams(m.clone()).unwrap();
         assert_eq!(removed, 0);
         assert_eq!(same.positions().len(), m.positions().len());
     }
