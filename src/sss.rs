@@ -115,6 +115,7 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
         // once (one part's cut does not depend on another's) and made in the frontier's order, so
         // opening ids and results are as if the parts were cut one after another.
         let mut cut_it = vec![false; frontier.len()];
+        let mut only_deep = vec![false; frontier.len()];
         for (k, &p) in frontier.iter().enumerate() {
             let part = &d.parts[p];
             let err = quality::error(opts.measure, &part.component, &part.measure, &made[&p].1);
@@ -130,11 +131,14 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
             let closed_up = part.genus == 0 && !d.has_self_opening(p);
             let deep = opts.max_concavity > 0.0 && d.relative_concavity(p) > opts.max_concavity;
             cut_it[k] = !((err <= opts.tau && closed_up && !deep) || small);
+            only_deep[k] = cut_it[k] && err <= opts.tau && closed_up;
         }
+        // A part good enough by the paper's measure and cut for its deep pocket alone is cut only
+        // where the cut leaves each of its openings whole (else it keeps its shape).
         let mut planned: Vec<Option<Result<Option<PlannedSplit>>>> = frontier
             .par_iter()
-            .zip(&cut_it)
-            .map(|(&p, &cut)| cut.then(|| d.plan_split(p)))
+            .enumerate()
+            .map(|(k, &p)| cut_it[k].then(|| d.plan_split(p, only_deep[k])))
             .collect();
         let mut next = Vec::with_capacity(frontier.len() * 2);
         let mut changed = false;

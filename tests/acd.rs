@@ -188,7 +188,7 @@ fn cuts_planned_together_are_the_cuts_made_one_after_another() {
     }
     let plans: Vec<_> = first
         .iter()
-        .map(|&p| together.plan_split(p).expect("plan"))
+        .map(|&p| together.plan_split(p, false).expect("plan"))
         .collect();
     for plan in plans.into_iter().flatten() {
         together.make_split(plan).expect("make");

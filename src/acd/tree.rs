@@ -2,7 +2,7 @@
 //! any node and every level of refinement is kept (paper §4: each recursion of SSS refines one
 //! component; multi-resolution skeletons read the tree level by level).
 
-use super::component::{Component, NO_ORIGIN};
+use super::component::{Component, NO_ORIGIN, SURFACE};
 use super::cut::cut;
 use super::measure::{measure_with_hull, HullShape, Measure};
 use super::plane_search::{Candidate, Goal, Planes, Search, MIN_BULK, TRIED};
@@ -192,7 +192,7 @@ impl Decomposition {
     /// Cuts leaf `i` at its knot with the best candidate plane (see [`super::plane_search`]) and
     /// returns the new parts; `Ok(None)` if no candidate cut could be made.
     pub fn split(&mut self, i: usize) -> Result<Option<Vec<usize>>> {
-        match self.plan_split(i)? {
+        match self.plan_split(i, false)? {
             Some(planned) => self.make_split(planned).map(Some),
             None => Ok(None),
         }
@@ -201,11 +201,13 @@ impl Decomposition {
     /// The cut [`Decomposition::split`] would make in leaf `i`, found without changing the
     /// decomposition, so the cuts of several leaves can be found at once (in parallel): the cut of
     /// one leaf does not depend on another's. `Ok(None)` if no candidate cut could be made.
-    pub fn plan_split(&self, i: usize) -> Result<Option<PlannedSplit>> {
+    /// `whole_openings`: only cuts that leave each of the part's openings (but for slivers of
+    /// them) on one piece are made ([`halves_an_opening`]).
+    pub fn plan_split(&self, i: usize, whole_openings: bool) -> Result<Option<PlannedSplit>> {
         if !self.parts[i].children.is_empty() {
             return Err(Error::Internal(format!("part {i} is already split")));
         }
-        let Some((plane, regions, pieces)) = self.find_cut(i)? else {
+        let Some((plane, regions, pieces)) = self.find_cut(i, whole_openings)? else {
             return Ok(None);
         };
         let facts = pieces
@@ -258,8 +260,9 @@ impl Decomposition {
     /// The cut of part `i`, how many regions it cuts and its pieces (caps tagged [`planned`]), if
     /// one can be made. A handle is opened where a cut does that, an opened ring separated where it
     /// is narrowest ([`ring_knots`]); otherwise (and for any other part) the knot is resolved, by
-    /// the best cut there is; failing that, the next deepest pockets.
-    fn find_cut(&self, i: usize) -> Result<Option<FoundCut>> {
+    /// the best cut there is; failing that, the next deepest pockets. `whole_openings` as for
+    /// [`Decomposition::plan_split`].
+    fn find_cut(&self, i: usize, whole_openings: bool) -> Result<Option<FoundCut>> {
         let c = &self.parts[i].component;
         let edges = &self.parts[i].edges;
         let eps = 1e-9 * self.diagonal;
@@ -281,7 +284,7 @@ impl Decomposition {
             eps,
         };
         // The cut and the area of its (largest) region; `first` the cut alone.
-        let sized = |s: &Search, list| first_cut(s, list, self.min_piece);
+        let sized = |s: &Search, list| first_cut(s, list, self.min_piece, whole_openings);
         let first = |s: &Search, list| sized(s, list).map(|(found, _)| found);
         // The goals at one knot share its planes.
         let mut previous: Option<Planes> = None;
@@ -455,18 +458,58 @@ pub fn acd(d: &mut Decomposition, opts: &AcdOptions) -> Result<()> {
     }
 }
 
+/// Whether a cut into `pieces` (the caps of its `regions` regions tagged [`planned`]) runs through
+/// one of the part's openings, leaving at least [`HALF_SHARE`] of its area on each of two pieces:
+/// the neighbour across that opening then touches both, and the pieces and it make a ring the
+/// solid does not have (a bison's rump cut down its middle, through the opening to its chest,
+/// gave two spines side by side).
+fn halves_an_opening(pieces: &[Component], regions: usize) -> bool {
+    // The area of each old opening's caps on each piece.
+    let mut areas: Vec<(u32, Vec<f64>)> = Vec::new();
+    for (k, piece) in pieces.iter().enumerate() {
+        for (tri, &t) in piece.triangles.iter().zip(&piece.tags) {
+            let new_cap = PLANNED
+                .checked_sub(t)
+                .is_some_and(|d| (d as usize) < regions);
+            if t == SURFACE || new_cap {
+                continue;
+            }
+            let [a, b, c] = tri.map(|v| piece.positions[v as usize]);
+            let area = 0.5 * (b - a).cross(c - a).length();
+            match areas.iter_mut().find(|(u, _)| *u == t) {
+                Some((_, per)) => per[k] += area,
+                None => {
+                    let mut per = vec![0.0; pieces.len()];
+                    per[k] = area;
+                    areas.push((t, per));
+                }
+            }
+        }
+    }
+    areas.iter().any(|(_, per)| {
+        let total: f64 = per.iter().sum();
+        per.iter().filter(|&&a| a >= HALF_SHARE * total).count() >= 2
+    })
+}
+
+/// The share of an opening's area that each of two pieces must get for
+/// [`halves_an_opening`].
+const HALF_SHARE: f64 = 0.25;
+
 /// A cut found for a part: its plane, how many regions it cuts, and its pieces (the caps of region
 /// k tagged [`planned`]`(k)`).
 type FoundCut = (Plane, usize, Vec<Component>);
 
-/// The first of the best [`TRIED`] `candidates` of `search` that can be cut and leaves no sliver
-/// and no piece shorter than `min_piece`: its plane, how many regions it cuts, and its pieces (the
+/// The first of the best [`TRIED`] `candidates` of `search` that can be cut and leaves no sliver,
+/// no piece shorter than `min_piece` and, if `whole_openings`, no opening halved
+/// ([`halves_an_opening`]): its plane, how many regions it cuts, and its pieces (the
 /// caps of region k tagged [`planned`]`(k)`); with the area of the largest region it cuts (the
 /// only one, but for [`Goal::Resolve`]).
 fn first_cut(
     search: &Search,
     candidates: Vec<Candidate>,
     min_piece: f64,
+    whole_openings: bool,
 ) -> Option<(FoundCut, f64)> {
     for cand in candidates.into_iter().take(TRIED) {
         let caps: Vec<(usize, u32)> = (cand.regions.iter().enumerate())
@@ -483,6 +526,9 @@ fn first_cut(
                 .iter()
                 .any(|p| crate::mesh::pca::oriented_diagonal(&p.positions) < min_piece);
         if pieces.iter().any(|p| p.volume() <= 0.0) || (sliver && cand.bulk >= MIN_BULK) || crumb {
+            continue;
+        }
+        if whole_openings && halves_an_opening(&pieces, caps.len()) {
             continue;
         }
         return Some(((cand.section.plane, caps.len(), pieces), cand.area));
@@ -557,6 +603,38 @@ const OTHER_DEPTH: f64 = 0.25;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A box `s` whose top face is a cap of opening 7 and whose −x face is the new cut's cap.
+    fn piece(s: DVec3) -> Component {
+        let mut c = crate::acd::component::tests::box_component(s);
+        for (t, tri) in c.triangles.iter().enumerate() {
+            let [a, b, d] = tri.map(|v| c.positions[v as usize]);
+            let n = (b - a).cross(d - a).normalize();
+            if n.y > 0.9 {
+                c.tags[t] = 7;
+            } else if n.x < -0.9 {
+                c.tags[t] = planned(0);
+            }
+        }
+        c
+    }
+
+    #[test]
+    fn a_cut_halves_an_opening_when_two_pieces_each_get_a_quarter_of_it() {
+        let half = piece(DVec3::new(1.0, 1.0, 1.0));
+        assert!(halves_an_opening(&[half.clone(), half.clone()], 1));
+        // A sliver of the opening on the second piece (a tenth of it) leaves it whole.
+        let sliver = piece(DVec3::new(0.1, 1.0, 1.0));
+        assert!(!halves_an_opening(&[half.clone(), sliver], 1));
+        // The cut's own caps, on both pieces, are no opening of the part.
+        let mut plain = half.clone();
+        plain
+            .tags
+            .iter_mut()
+            .filter(|t| **t == 7)
+            .for_each(|t| *t = SURFACE);
+        assert!(!halves_an_opening(&[plain.clone(), plain], 1));
+    }
 
     #[test]
     fn the_centre_of_mass_weighs_the_parts_by_volume() {

@@ -217,29 +217,33 @@ pub fn shells(triangles: &[[u32; 3]], edges: &Edges) -> (Vec<u32>, usize) {
 
 /// Counts the boundary loops: cycles of edges that have exactly one triangle.
 ///
-/// Boundary half-edges are chained head to tail; where a vertex starts several of them (two holes
-/// touching at a vertex) each is used once, so touching holes count separately.
+/// Boundary half-edges are chained head to tail within their shell (layers of a tail that share
+/// the vertices of their rims keep a loop each); where a vertex starts several of them in one
+/// shell (two holes touching at a vertex) each is used once, so touching holes count separately.
 pub fn boundary_loops(triangles: &[[u32; 3]], edges: &Edges) -> Vec<Vec<u32>> {
-    let mut next: HashMap<u32, Vec<u32>> = HashMap::new();
+    let (shell, _) = shells(triangles, edges);
+    let mut next: HashMap<(u32, u32), Vec<u32>> = HashMap::new();
     let mut starts = Vec::new();
     for (t, tri) in triangles.iter().enumerate() {
         for k in 0..3 {
             if edges.edges[edges.triangle_edges[t][k] as usize].triangles == 1 {
-                next.entry(tri[k]).or_default().push(tri[(k + 1) % 3]);
-                starts.push(tri[k]);
+                next.entry((tri[k], shell[t]))
+                    .or_default()
+                    .push(tri[(k + 1) % 3]);
+                starts.push((tri[k], shell[t]));
             }
         }
     }
     let mut loops = Vec::new();
-    for start in starts {
-        let Some(first) = next.get_mut(&start).and_then(|l| l.pop()) else {
+    for (start, s) in starts {
+        let Some(first) = next.get_mut(&(start, s)).and_then(|l| l.pop()) else {
             continue;
         };
         let mut lp = vec![start];
         let mut at = first;
         while at != start {
             lp.push(at);
-            match next.get_mut(&at).and_then(|l| l.pop()) {
+            match next.get_mut(&(at, s)).and_then(|l| l.pop()) {
                 Some(n) => at = n,
                 None => break, // an open chain (inconsistent orientation): count what we have
             }
@@ -329,6 +333,34 @@ mod tests {
         let loops = boundary_loops(tris, &e);
         assert_eq!(loops.len(), 1);
         assert_eq!(loops[0].len(), 3);
+    }
+
+    #[test]
+    fn layers_sharing_rim_vertices_keep_a_loop_each() {
+        // Two open cones (a tail's layers): the second's rim runs through the first's four rim
+        // vertices and four of its own, so the two rims share vertices but no edge. The triangles
+        // are listed so that a walk free to change layers at a shared vertex would.
+        let a: Vec<[u32; 3]> = (0..4).map(|i| [i, (i + 1) % 4, 10]).collect();
+        let rim = [0, 4, 1, 5, 2, 6, 3, 7];
+        let b: Vec<[u32; 3]> = (0..8).map(|i| [rim[i], rim[(i + 1) % 8], 11]).collect();
+        let tris = [&a[..1], &b[..3], &a[1..], &b[3..]].concat();
+        let e = edges(&tris);
+        let (shell, count) = shells(&tris, &e);
+        assert_eq!(count, 2);
+        let mut lengths = Vec::new();
+        for l in boundary_loops(&tris, &e) {
+            let of = |v: u32| {
+                (tris.iter().zip(&shell))
+                    .filter(move |(t, _)| t.contains(&v))
+                    .map(|(_, &s)| s)
+            };
+            let own = if l.contains(&4) { 1 } else { 0 };
+            assert!(l.iter().all(|&v| of(v).any(|s| s == own)), "{l:?}");
+            assert_eq!(l.len(), [4, 8][own as usize], "{l:?}");
+            lengths.push(l.len());
+        }
+        lengths.sort_unstable();
+        assert_eq!(lengths, [4, 8]);
     }
 
     #[test]

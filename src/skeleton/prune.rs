@@ -24,6 +24,15 @@ use glam::DVec3;
 /// spur.
 pub const SPUR: f64 = 1.5;
 
+/// A bone of one of two branch joints leaves between them when its far end projects on the line
+/// between them more than this share of the way in from its own joint. The shoulders' joint of a
+/// squat trunk carries arms that leave it square to the spine: at one lattice placement of
+/// Frankie's proxy an arm's end projected 0.995 of the way from the hips (a hair short of its
+/// joint), and the shoulders and hips became one joint carrying all six limbs. The stick
+/// figure's chest, split by the matching into two joints on a slant, has its neck 0.24 of the way
+/// in from its joint.
+const BETWEEN: f64 = 0.1;
+
 impl Skeleton {
     /// Removes spurs (see the module documentation); `surface(part)` gives the vertices of a part,
     /// to measure its thickness. Node indices are kept compact and in order.
@@ -86,10 +95,11 @@ impl Skeleton {
     }
 
     /// Whether branch nodes `a` and `b`, joined by `chain`, are two junctions one after the other
-    /// (shoulders and hips on a short trunk) rather than one split by the matching: every other
-    /// bone of `a` leaves it away from `b`, and every other bone of `b` away from `a` (their far
-    /// ends project on the line from `a` to `b` outside the segment between them). Where a split
-    /// junction's limbs meet, some of them leave between the two.
+    /// (shoulders and hips on a short trunk) rather than one split by the matching: no other bone
+    /// of `a` or `b` leaves between the two (its far end projects on the line from `a` to `b`
+    /// inside the segment between them, more than [`BETWEEN`] of the way in from its joint).
+    /// Where a split junction's limbs meet, some of them leave between the two; a limb that
+    /// leaves its joint square to the line (an arm beside the shoulders' joint) does not.
     fn in_series(&self, adjacency: &[Vec<usize>], a: usize, chain: &[usize], b: usize) -> bool {
         let (pa, pb) = (self.joints[a], self.joints[b]);
         let ab = pb - pa;
@@ -98,7 +108,8 @@ impl Skeleton {
         let toward_a = chain.last().copied().unwrap_or(a);
         let others =
             |v: usize, inner: usize| adjacency[v].iter().copied().filter(move |&w| w != inner);
-        others(a, toward_b).all(|w| along(w) <= 0.0) && others(b, toward_a).all(|w| along(w) >= 1.0)
+        others(a, toward_b).all(|w| along(w) <= BETWEEN)
+            && others(b, toward_a).all(|w| along(w) >= 1.0 - BETWEEN)
     }
 
     /// Replaces `a`, the nodes of `chain` and `b` by one node at the midpoint of `a` and `b`
@@ -333,6 +344,11 @@ mod tests {
             bone_parts: vec![0; 6],
             ..Default::default()
         };
+        s.merge_junctions(|_| slab(0.15));
+        assert_eq!(s.joints.len(), 7);
+        // An arm leaving the shoulders square to the spine, its end a little nearer the hips than
+        // the shoulders' joint, still leaves away from the hips.
+        s.joints[2] = p(-1.0, 0.09);
         s.merge_junctions(|_| slab(0.15));
         assert_eq!(s.joints.len(), 7);
         // One limb of the shoulders leaving between the two makes it one junction again.
