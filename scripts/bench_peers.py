@@ -25,6 +25,7 @@ For every mesh, back to back (the machine's speed drifts, so only figures of one
 Meshes: the five corpus characters (../shared/corpus/unrigged), samples/stick_figure.glb, and the
 peers' capsule `character` (made by make_character.sh into DIR). Each peer script installs what it
 needs the first time (apt, a venv and a g++ build under $PEERS_CACHE, default /var/tmp/peers-cache).
+Without numpy in the Python that runs it, the script runs itself again under the peers' venv.
 A time is the median over --repeat runs. Prints Markdown tables; writes every figure to JSON
 (default DIR/bench_peers.json). Progress goes to stderr.
 """
@@ -380,7 +381,23 @@ def aims(rows):
     return [a for a in found if a]
 
 
+def with_numpy():
+    """Runs this script again under the peers' venv (made, with numpy, if need be) when this
+    Python has no numpy: the scorer and the skeleton export (../shared/tools) need it, and the
+    script is to install what it needs itself on a fresh machine."""
+    try:
+        import numpy  # noqa: F401
+        return
+    except ImportError:
+        pass
+    python = os.path.join(PEERS_CACHE, "venv", "bin", "python")
+    log(f"no numpy in {sys.executable}: running under {python}")
+    subprocess.run(["bash", "-c", f'. "{PEERS}/_common.sh" && ensure_venv numpy=numpy'], check=True)
+    os.execv(python, [python, os.path.abspath(__file__), *sys.argv[1:]])
+
+
 def main():
+    with_numpy()
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--meshes", default=",".join(MESHES),

@@ -116,7 +116,8 @@ struct SssArgs {
     #[arg(long, value_enum, default_value_t = MeasureArg::Convexity)]
     measure: MeasureArg,
     /// A component deeper than this (its concavity over the bounding-box diagonal) is cut even
-    /// when its error is within τ, so thin limbs and tails get bones; 0 leaves only τ (the paper).
+    /// when its error is within τ (by a cut that leaves its openings whole), so thin limbs and
+    /// tails get bones; 0 leaves only τ (the paper).
     #[arg(long, default_value_t = 0.03)]
     max_concavity: f64,
     /// Do not filter surface noise out before the decomposition (it is filtered by default; flat

@@ -34,7 +34,9 @@ pub struct SssOptions {
     pub min_volume: f64,
     /// A part whose concavity (§3: its deepest vertex's distance to its hull) exceeds this fraction
     /// of the solid's diagonal is cut even when Err(C, S) ≤ τ: a thin limb or a tail adds little
-    /// hull volume, so the convexity alone lets it through. 0 turns the bound off (the paper's rule).
+    /// hull volume, so the convexity alone lets it through. Such a part is cut only where the cut
+    /// leaves each of its openings whole ([`Decomposition::plan_split`]). 0 turns the bound off
+    /// (the paper's rule).
     pub max_concavity: f64,
 }
 

@@ -14,8 +14,8 @@
 //! closer to each other, along the graph, than the part is thick (the smallest side of its
 //! principal box) lie in one junction of the shape and become one joint, so the graph's topology
 //! follows the shape (the robustness test of the paper's §5, Table 2, counts branch joints) —
-//! unless the limbs of each leave it away from the other: then they are two junctions in series,
-//! the shoulders and the hips of a squat trunk.
+//! unless the limbs of each leave it away from the other (or square to the line between them):
+//! then they are two junctions in series, the shoulders and the hips of a squat trunk.
 
 use super::{NodeKind, Skeleton};
 use glam::DVec3;
