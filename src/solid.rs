@@ -238,7 +238,7 @@ fn fill_holes(mesh: &Mesh, max: f64) -> Option<(Mesh, usize)> {
 /// a shell goes when at least half of its vertices (of up to [`INNER_SAMPLES`] spread over it) lie
 /// inside another shell that is closed and consistently oriented (winding number above ½).
 /// `None` when no shell goes, or the mesh has more than [`MAX_INNER_SHELLS`] shells (the test costs
-/// samples × triangles).
+/// samples × the triangles of the closed shells whose boxes hold them).
 fn without_inner_shells(mesh: &Mesh) -> Option<Mesh> {
     let (label, count) = topology::shells(mesh.triangles(), &mesh.edges());
     if !(2..=MAX_INNER_SHELLS).contains(&count) {
@@ -252,6 +252,17 @@ fn without_inner_shells(mesh: &Mesh) -> Option<Mesh> {
         .map(|t| (topology::edges(t).edges.iter()).all(|e| e.triangles == 2 && e.forward == 1))
         .collect();
     let p = mesh.positions();
+    // A point outside a closed shell's box has winding number 0 about it: only the shells whose
+    // box holds the point are summed over.
+    let boxes: Vec<Option<Aabb>> = (shells.iter().zip(&closed))
+        .map(|(t, &closed)| {
+            closed
+                .then(|| Aabb::around(t.iter().flatten().map(|&v| p[v as usize])))
+                .flatten()
+        })
+        .collect();
+    let holds =
+        |o: usize, q: DVec3| boxes[o].is_some_and(|b| q.cmpge(b.min).all() && q.cmple(b.max).all());
     let inner: Vec<bool> = (0..count)
         .into_par_iter()
         .map(|s| {
@@ -261,8 +272,9 @@ fn without_inner_shells(mesh: &Mesh) -> Option<Mesh> {
             let step = verts.len().div_ceil(INNER_SAMPLES);
             let sample: Vec<DVec3> = verts.iter().step_by(step).map(|&v| p[v as usize]).collect();
             let inside = |q: DVec3| {
-                (0..count)
-                    .any(|o| o != s && closed[o] && winding_number_of(p, &shells[o], q).abs() > 0.5)
+                (0..count).any(|o| {
+                    o != s && holds(o, q) && winding_number_of(p, &shells[o], q).abs() > 0.5
+                })
             };
             2 * sample.iter().filter(|&&q| inside(q)).count() >= sample.len()
         })
