@@ -258,7 +258,8 @@ impl Decomposition {
     }
 
     /// The cut of part `i`, how many regions it cuts and its pieces (caps tagged [`planned`]), if
-    /// one can be made. A handle is opened where a cut does that, an opened ring separated where it
+    /// one can be made. A handle is opened where a cut does that (at the knot, or at another
+    /// pocket where that cut is much narrower: [`ELSEWHERE`]), an opened ring separated where it
     /// is narrowest ([`ring_knots`]); otherwise (and for any other part) the knot is resolved, by
     /// the best cut there is; failing that, the next deepest pockets. `whole_openings` as for
     /// [`Decomposition::plan_split`].
@@ -313,13 +314,24 @@ impl Decomposition {
                 }
                 continue;
             }
-            if goal != Goal::Resolve {
+            if goal == Goal::OpenHandle {
                 // A handle is cut only where the cut opens it, a ring (above) only where it is
                 // separated; when no plane does, the knot is resolved instead (the next goal).
-                if let Some(found) = first(&s, narrowest) {
-                    return Ok(Some(found));
-                }
-                continue;
+                // The knot's opening cut may run through the whole body (its midplane, leaving
+                // one piece held by the handle's bridge, which the next round halves lengthwise):
+                // a cut at another pocket that opens the handle through less than [`ELSEWHERE`]
+                // of that cross-section is made instead.
+                let Some((at_knot, area)) = sized(&s, narrowest) else {
+                    continue;
+                };
+                let elsewhere = (other_knots(c, m.knot_vertex, m.concavity)?.into_iter())
+                    .filter_map(|(k, concavity)| {
+                        let s = search(goal, k, None, concavity);
+                        sized(&s, Planes::new(s).narrowest())
+                    })
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .filter(|other| other.1 <= ELSEWHERE * area);
+                return Ok(Some(elsewhere.map_or(at_knot, |(found, _)| found)));
             }
             // The narrowest good cuts, and when none can be made, the best of every plane.
             if let Some(found) = first(&s, narrowest) {
@@ -556,6 +568,13 @@ fn ring_knots(c: &Component, edges: &topology::Edges, a: usize, b: usize) -> Vec
     }
     knots
 }
+
+/// A handle is opened at another pocket than the knot ([`other_knots`]) when the cut there crosses
+/// less than this share of the area the knot's own opening cut would: the cut is made at the knot
+/// (the paper's §4.1) unless it is clearly the wider. (Frankie's proxy at one lattice placement:
+/// 0.019 against the body's midplane, 0.139; at the bison's default placement 0.274 against
+/// 0.428, which stays at the knot.)
+const ELSEWHERE: f64 = 0.5;
 
 /// The fractions of the way around an opened ring where [`ring_knots`] are, the middle first.
 const RING_KNOTS: [f64; 5] = [0.5, 0.35, 0.65, 0.2, 0.8];
