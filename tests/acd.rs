@@ -251,3 +251,47 @@ fn the_crotch_is_cut_below_both_legs_at_once() {
         d.parts[c].component.validate().expect("closed piece");
     }
 }
+
+#[test]
+fn a_handle_is_opened_through_its_arch_not_through_the_body() {
+    // A block 8 × 4 × 4 cells with a slot two cells deep across its top (the deepest pocket, the
+    // knot) and a thin ring (one cell across) on its front face from end to end: genus 1. The
+    // narrowest plane through the slot's floor that opens the handle cuts the whole block (the
+    // plane x = 3, caps of 2 × 8 cells; the block's two halves then hang on the ring); a cut
+    // through one of the ring's legs, eight times narrower, opens it too, and is the one made.
+    // (Frankie's proxy at one lattice placement: the body's midplane, then the ring it left
+    // halved lengthwise, two spines side by side.)
+    let mut cells: Vec<[i32; 3]> = Vec::new();
+    for x in 0..8 {
+        for y in 0..4 {
+            for z in 0..4 {
+                if !((3..5).contains(&x) && y >= 2) {
+                    cells.push([x, y, z]);
+                }
+            }
+        }
+    }
+    for z in 4..7 {
+        cells.push([0, 1, z]);
+        cells.push([7, 1, z]);
+    }
+    cells.extend((1..7).map(|x| [x, 1, 6]));
+    let mesh = shapes::polycube(&cells, 1.0).expect("polycube");
+    let s = solid(&mesh, &SolidOptions::default()).expect("solid");
+    let mut d = s.decomposition(mesh.bbox().diagonal()).expect("tree");
+    assert_eq!(d.parts[0].genus, 1);
+    let children = d.split(0).expect("split").expect("a cut");
+    let cut = d.parts[0].cut.clone().expect("cut");
+    let c = &d.parts[children[0]].component;
+    let caps: f64 = (c.triangles.iter().zip(&c.tags))
+        .filter(|(_, t)| cut.openings.contains(t))
+        .map(|(tri, _)| {
+            let [a, b, e] = tri.map(|v| c.positions[v as usize]);
+            0.5 * (b - a).cross(e - a).length()
+        })
+        .sum();
+    assert_eq!(children.len(), 1, "opening the handle leaves one piece");
+    // Both caps of a cut through one of the ring's legs: 2 × 1 cell; through the block, 2 × 8.
+    assert!(caps < 4.0, "the caps' area is {caps}");
+    assert_eq!(d.parts[children[0]].genus, 0);
+}
