@@ -47,6 +47,12 @@ fn planned(k: usize) -> u32 {
     PLANNED - k as u32
 }
 
+/// The region `k` whose caps tag `t` marks ([`planned`]) in a planned cut of `regions` regions;
+/// `None` for the surface and for the openings of earlier cuts.
+fn planned_region(t: u32, regions: usize) -> Option<u32> {
+    PLANNED.checked_sub(t).filter(|&k| (k as usize) < regions)
+}
+
 /// A cut of a part found by [`Decomposition::plan_split`]: its plane, and its pieces with their
 /// facts (caps tagged [`PLANNED`] until the cut is made).
 #[derive(Clone, Debug)]
@@ -245,10 +251,8 @@ impl Decomposition {
         let mut ids = Vec::with_capacity(pieces.len());
         for (mut piece, facts) in pieces {
             for t in piece.tags.iter_mut() {
-                // planned(k) = PLANNED - k; SURFACE and opening ids give no k below `regions`.
-                match PLANNED.checked_sub(*t) {
-                    Some(k) if (k as usize) < regions => *t = first + k,
-                    _ => {}
+                if let Some(k) = planned_region(*t, regions) {
+                    *t = first + k;
                 }
             }
             ids.push(self.push_measured(piece, facts, Some(i))?);
@@ -287,6 +291,11 @@ impl Decomposition {
         // The cut and the area of its (largest) region; `first` the cut alone.
         let sized = |s: &Search, list| first_cut(s, list, self.min_piece, whole_openings);
         let first = |s: &Search, list| sized(s, list).map(|(found, _)| found);
+        // The narrowest cut for `goal` at another knot, with its area.
+        let narrowest_at = |goal, knot, concavity| {
+            let s = search(goal, knot, None, concavity);
+            sized(&s, Planes::new(s).narrowest())
+        };
         // The goals at one knot share its planes.
         let mut previous: Option<Planes> = None;
         for (goal, knot, knot_normal) in goals {
@@ -303,10 +312,7 @@ impl Decomposition {
                 // first of them, so that the cut does not wander with noise.
                 let along = ring_knots(c, edges, a as usize, b as usize).into_iter();
                 let found: Vec<(_, f64)> = (sized(&s, narrowest).into_iter())
-                    .chain(along.filter_map(|k| {
-                        let s = search(goal, k, None, m.concavity);
-                        sized(&s, Planes::new(s).narrowest())
-                    }))
+                    .chain(along.filter_map(|k| narrowest_at(goal, k, m.concavity)))
                     .collect();
                 let least = found.iter().map(|f| f.1).fold(f64::INFINITY, f64::min);
                 if let Some((found, _)) = found.into_iter().find(|f| f.1 <= NARROWER * least) {
@@ -325,10 +331,7 @@ impl Decomposition {
                     continue;
                 };
                 let elsewhere = (other_knots(c, m.knot_vertex, m.concavity)?.into_iter())
-                    .filter_map(|(k, concavity)| {
-                        let s = search(goal, k, None, concavity);
-                        sized(&s, Planes::new(s).narrowest())
-                    })
+                    .filter_map(|(k, concavity)| narrowest_at(goal, k, concavity))
                     .min_by(|a, b| a.1.total_cmp(&b.1))
                     .filter(|other| other.1 <= ELSEWHERE * area);
                 return Ok(Some(elsewhere.map_or(at_knot, |(found, _)| found)));
@@ -345,8 +348,7 @@ impl Decomposition {
         // that no plane can resolve (a crease between two bulges) must not keep the part from
         // being cut where it can be.
         for (knot, concavity) in other_knots(c, m.knot_vertex, m.concavity)? {
-            let s = search(Goal::Resolve, knot, None, concavity);
-            if let Some(found) = first(&s, Planes::new(s).narrowest()) {
+            if let Some((found, _)) = narrowest_at(Goal::Resolve, knot, concavity) {
                 return Ok(Some(found));
             }
         }
@@ -480,10 +482,7 @@ fn halves_an_opening(pieces: &[Component], regions: usize) -> bool {
     let mut areas: Vec<(u32, Vec<f64>)> = Vec::new();
     for (k, piece) in pieces.iter().enumerate() {
         for (tri, &t) in piece.triangles.iter().zip(&piece.tags) {
-            let new_cap = PLANNED
-                .checked_sub(t)
-                .is_some_and(|d| (d as usize) < regions);
-            if t == SURFACE || new_cap {
+            if t == SURFACE || planned_region(t, regions).is_some() {
                 continue;
             }
             let [a, b, c] = tri.map(|v| piece.positions[v as usize]);
