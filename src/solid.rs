@@ -276,7 +276,20 @@ fn without_inner_shells(mesh: &Mesh) -> Option<Mesh> {
                     o != s && holds(o, q) && winding_number_of(p, &shells[o], q).abs() > 0.5
                 })
             };
-            2 * sample.iter().filter(|&&q| inside(q)).count() >= sample.len()
+            // At least half inside; the count stops as soon as that is settled either way.
+            let need = sample.len().div_ceil(2);
+            let (mut yes, mut no) = (0, 0);
+            for &q in &sample {
+                if yes >= need || no > sample.len() - need {
+                    break;
+                }
+                if inside(q) {
+                    yes += 1;
+                } else {
+                    no += 1;
+                }
+            }
+            yes >= need
         })
         .collect();
     if !inner.contains(&true) {
