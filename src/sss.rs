@@ -55,6 +55,13 @@ impl Default for SssOptions {
     }
 }
 
+/// A part whose oriented diagonal is shorter than this many minimum links is not cut. Its cut
+/// would have to leave two pieces each at least a link long; across the corpus at 48 lattice
+/// placements (`python3 scripts/placement_quality.py`), 361 of the 374 searches of parts 1 to 1.5
+/// links long found no such cut, and the 13 cuts found moved no rig's deformation error by more
+/// than 0.0008, while the searches in vain took an eighth of Frankie's SSS time.
+const SHORT_LINKS: f64 = 1.5;
+
 /// The result of SSS: the decomposition tree, the partition at each level, and each level's
 /// skeleton (the last is the final skeleton).
 #[derive(Clone, Debug)]
@@ -126,9 +133,11 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
                 continue;
             }
             // A part shorter than a link cannot hold a bone of its own: cutting it would only
-            // cluster joints (a foot, a sliver at a crotch, a piece of a thin arm).
-            let short =
-                crate::mesh::pca::oriented_diagonal(&part.component.positions) < d.min_piece;
+            // cluster joints (a foot, a sliver at a crotch, a piece of a thin arm). Nor can a part
+            // shorter than [`SHORT_LINKS`] links be cut into two pieces a link long each (the
+            // crumb rule of `Decomposition::min_piece`) but rarely: it is kept whole unsearched.
+            let short = crate::mesh::pca::oriented_diagonal(&part.component.positions)
+                < SHORT_LINKS * d.min_piece;
             let small = part.measure.volume < opts.min_volume * total || short;
             let closed_up = part.genus == 0 && !d.has_self_opening(p);
             let deep = opts.max_concavity > 0.0 && d.relative_concavity(p) > opts.max_concavity;
