@@ -414,7 +414,7 @@ fn skeleton(
     let d = solid.decomposition(model.mesh.size())?;
     let result =
         sssrig::sss::sss(d, &sss.options()).with_context(|| format!("{}", input.display()))?;
-    let doc = sssrig::report::SkeletonJson::new(&result.skeletons);
+    let doc = sssrig::report::SkeletonJson::new(result.skeletons());
     let text = serde_json::to_string_pretty(&doc)?;
     match output {
         Some(path) => sssrig::gltf_io::write_atomically(path, text.as_bytes())?,
@@ -424,7 +424,7 @@ fn skeleton(
         let img = sssrig::preview::levels_figure(
             &result.decomposition,
             &result.levels,
-            &result.skeletons,
+            result.skeletons(),
             levels,
         )?;
         sssrig::preview::save_png(&img, path)?;

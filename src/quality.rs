@@ -28,7 +28,7 @@ const LEVELS: usize = 8;
 /// Err(C, S) for component `c` with measure `m` and local skeleton `s`.
 pub fn error(q: QualityMeasure, c: &Component, m: &Measure, s: &LocalSkeleton) -> f64 {
     match q {
-        QualityMeasure::Convexity => 1.0 - m.convexity(),
+        QualityMeasure::Convexity => convexity_error(m),
         QualityMeasure::Penetration => {
             if penetrates(c, s) {
                 f64::INFINITY
@@ -38,6 +38,11 @@ pub fn error(q: QualityMeasure, c: &Component, m: &Measure, s: &LocalSkeleton) -
         }
         QualityMeasure::Centeredness => centeredness(c, s),
     }
+}
+
+/// Err(C) by convexity (Eq. 4): 1 − vol(C)/vol(H(C)); it needs no skeleton.
+pub fn convexity_error(m: &Measure) -> f64 {
+    1.0 - m.convexity()
 }
 
 /// Whether a bone crosses the component's boundary anywhere but at its own ends (bones start on

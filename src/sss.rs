@@ -13,7 +13,10 @@ use crate::skeleton::local::{local_skeleton, ComponentShape, LocalParams, LocalS
 use crate::skeleton::{MatchWeights, Skeleton};
 use glam::DVec3;
 use rayon::prelude::*;
+use crate::mesh::topology;
+use std::borrow::Cow;
 use std::collections::HashMap;
+use std::sync::OnceLock;
 
 /// Options of SSS; the defaults are the paper's (principal axis, convexity, τ = 0.3).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,26 +65,43 @@ impl Default for SssOptions {
 /// than 0.0008, while the searches in vain took an eighth of Frankie's SSS time.
 const SHORT_LINKS: f64 = 1.5;
 
-/// The result of SSS: the decomposition tree, the partition at each level, and each level's
-/// skeleton (the last is the final skeleton).
+/// The result of SSS: the decomposition tree, the partition at each level, and the final
+/// skeleton; every level's skeleton on demand ([`SssResult::skeletons`]).
 #[derive(Clone, Debug)]
 pub struct SssResult {
     /// Every part ever made.
     pub decomposition: Decomposition,
     /// The parts of each level, coarsest first.
     pub levels: Vec<Vec<usize>>,
-    /// The skeleton of each level.
-    pub skeletons: Vec<Skeleton>,
     /// Err(C, S) of each part when it was examined (by part id; NaN if never examined).
     pub errors: Vec<f64>,
+    /// The skeleton of the last level.
+    last: Skeleton,
+    /// The options the skeletons are extracted with.
+    opts: SssOptions,
+    /// The skeleton of each level, once made.
+    skeletons: OnceLock<Vec<Skeleton>>,
 }
 
 impl SssResult {
     /// The final skeleton S_N.
     pub fn skeleton(&self) -> &Skeleton {
-        self.skeletons
-            .last()
-            .expect("SSS yields at least one level")
+        &self.last
+    }
+
+    /// The skeleton of each level, coarsest first (the paper's multi-resolution skeletons; the
+    /// last is [`SssResult::skeleton`]). With the convexity measure SSS itself needs only the
+    /// final one, so the others are extracted on the first call, from the parts of each level as
+    /// they were then (a part's component and openings never change once it is made).
+    pub fn skeletons(&self) -> &[Skeleton] {
+        self.skeletons.get_or_init(|| {
+            let (earlier, _) = self.levels.split_at(self.levels.len() - 1);
+            let mut made = LocalCache::default();
+            (earlier.iter())
+                .map(|parts| level_skeleton(&self.decomposition, parts, &self.opts, &mut made))
+                .chain(std::iter::once(self.last.clone()))
+                .collect()
+        })
     }
 
     /// The final parts.
@@ -112,12 +132,16 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
         .collect();
     let mut done = vec![false; d.parts.len()];
     let mut levels = Vec::new();
+    // Only the paper's other measures judge a part by its local skeleton: with them every
+    // level's skeleton is made as SSS goes (and kept); with convexity only the last one is.
+    let judged_by_skeleton = opts.measure != QualityMeasure::Convexity;
     let mut skeletons = Vec::new();
     let mut errors = vec![f64::NAN; d.parts.len()];
     loop {
-        let skeleton = level_skeleton(&d, &frontier, opts, &mut made);
+        if judged_by_skeleton {
+            skeletons.push(level_skeleton(&d, &frontier, opts, &mut made));
+        }
         levels.push(frontier.clone());
-        skeletons.push(skeleton);
         done.resize(d.parts.len(), false);
         errors.resize(d.parts.len(), f64::NAN);
         // Which parts are good enough (Algorithm 4.2), then the cuts of all the others, found at
@@ -127,7 +151,10 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
         let mut only_deep = vec![false; frontier.len()];
         for (k, &p) in frontier.iter().enumerate() {
             let part = &d.parts[p];
-            let err = quality::error(opts.measure, &part.component, &part.measure, &made[&p].1);
+            let err = match judged_by_skeleton {
+                true => quality::error(opts.measure, &part.component, &part.measure, &made[&p].1),
+                false => quality::convexity_error(&part.measure),
+            };
             errors[p] = err;
             if done[p] {
                 continue;
@@ -176,11 +203,20 @@ pub fn sss(mut d: Decomposition, opts: &SssOptions) -> Result<SssResult> {
         }
         frontier = next;
     }
+    let last = match skeletons.last() {
+        Some(last) => last.clone(),
+        None => level_skeleton(&d, &frontier, opts, &mut made),
+    };
     Ok(SssResult {
         decomposition: d,
         levels,
-        skeletons,
         errors,
+        last,
+        opts: *opts,
+        skeletons: match judged_by_skeleton {
+            true => OnceLock::from(skeletons),
+            false => OnceLock::new(),
+        },
     })
 }
 
@@ -205,13 +241,18 @@ fn level_skeleton(
         Some((o, local)) if o.as_slice() == openings => local.clone(),
         _ => {
             let part = &d.parts[p];
+            // A part that was cut has let its edges go ([`Decomposition::make_split`]).
+            let edges = match part.edges.edges.is_empty() {
+                true => Cow::Owned(topology::edges(&part.component.triangles)),
+                false => Cow::Borrowed(&part.edges),
+            };
             let shape = ComponentShape {
                 centroid: part.component.centroid(),
                 hull_centroid: part.hull.centroid,
                 hull: (&part.hull.vertices, &part.hull.triangles),
                 openings,
                 component: &part.component,
-                edges: &part.edges,
+                edges: &edges,
             };
             local_skeleton(&shape, &params)
         }

@@ -32,7 +32,7 @@ fn the_stick_figure_has_a_leaf_per_limb_and_one_for_the_head() {
     assert_eq!(s.connected_components(), 1);
     assert_eq!(s.cycles(), 0);
     // Every level is one connected graph too.
-    assert!(r.skeletons.iter().all(|k| k.connected_components() == 1));
+    assert!(r.skeletons().iter().all(|k| k.connected_components() == 1));
 }
 
 #[test]
