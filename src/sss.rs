@@ -263,3 +263,26 @@ fn level_skeleton(
     skeleton.merge_junctions(surface);
     skeleton
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solid::{solid, SolidOptions};
+
+    /// The skeletons of earlier levels made after SSS are those SSS made as it went (it makes
+    /// them as it goes when a measure judges parts by their skeletons).
+    #[test]
+    fn levels_extracted_afterwards_are_the_levels_made_on_the_way() {
+        let mesh = crate::shapes::stick_figure();
+        let solid = solid(&mesh, &SolidOptions::default()).unwrap();
+        let opts = SssOptions {
+            measure: QualityMeasure::Centeredness,
+            ..SssOptions::default()
+        };
+        let r = sss(solid.decomposition(mesh.size()).unwrap(), &opts).unwrap();
+        assert!(r.levels.len() > 2, "levels: {}", r.levels.len());
+        let mut afterwards = r.clone();
+        afterwards.skeletons = OnceLock::new();
+        assert_eq!(afterwards.skeletons(), r.skeletons());
+    }
+}

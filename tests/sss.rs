@@ -31,8 +31,12 @@ fn the_stick_figure_has_a_leaf_per_limb_and_one_for_the_head() {
     assert_eq!(s.leaves(), 5, "leaves");
     assert_eq!(s.connected_components(), 1);
     assert_eq!(s.cycles(), 0);
-    // Every level is one connected graph too.
+    // Every level is one connected graph too, one per level, the last the final skeleton (the
+    // earlier ones are extracted afterwards, from each level's parts).
     assert!(r.skeletons().iter().all(|k| k.connected_components() == 1));
+    assert_eq!(r.skeletons().len(), r.levels.len());
+    assert_eq!(r.skeletons().last(), Some(s));
+    assert!(r.skeletons()[0].joints.len() < s.joints.len(), "the coarsest level is coarser");
 }
 
 #[test]
