@@ -8,12 +8,12 @@
 use crate::acd::tree::PlannedSplit;
 use crate::acd::Decomposition;
 use crate::error::Result;
+use crate::mesh::topology;
 use crate::quality::{self, QualityMeasure};
 use crate::skeleton::local::{local_skeleton, ComponentShape, LocalParams, LocalSkeleton, Method};
 use crate::skeleton::{MatchWeights, Skeleton};
 use glam::DVec3;
 use rayon::prelude::*;
-use crate::mesh::topology;
 use std::borrow::Cow;
 use std::collections::HashMap;
 use std::sync::OnceLock;

@@ -36,7 +36,10 @@ fn the_stick_figure_has_a_leaf_per_limb_and_one_for_the_head() {
     assert!(r.skeletons().iter().all(|k| k.connected_components() == 1));
     assert_eq!(r.skeletons().len(), r.levels.len());
     assert_eq!(r.skeletons().last(), Some(s));
-    assert!(r.skeletons()[0].joints.len() < s.joints.len(), "the coarsest level is coarser");
+    assert!(
+        r.skeletons()[0].joints.len() < s.joints.len(),
+        "the coarsest level is coarser"
+    );
 }
 
 #[test]
