@@ -8,13 +8,11 @@
 use crate::acd::tree::PlannedSplit;
 use crate::acd::Decomposition;
 use crate::error::Result;
-use crate::mesh::topology;
 use crate::quality::{self, QualityMeasure};
 use crate::skeleton::local::{local_skeleton, ComponentShape, LocalParams, LocalSkeleton, Method};
 use crate::skeleton::{MatchWeights, Skeleton};
 use glam::DVec3;
 use rayon::prelude::*;
-use std::borrow::Cow;
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
@@ -241,11 +239,7 @@ fn level_skeleton(
         Some((o, local)) if o.as_slice() == openings => local.clone(),
         _ => {
             let part = &d.parts[p];
-            // A part that was cut has let its edges go ([`Decomposition::make_split`]).
-            let edges = match part.edges.edges.is_empty() {
-                true => Cow::Owned(topology::edges(&part.component.triangles)),
-                false => Cow::Borrowed(&part.edges),
-            };
+            let edges = d.part_edges(p);
             let shape = ComponentShape {
                 centroid: part.component.centroid(),
                 hull_centroid: part.hull.centroid,

@@ -12,6 +12,7 @@ use crate::mesh::geodesic::EdgeGraph;
 use crate::mesh::topology;
 use glam::DVec3;
 use rayon::prelude::*;
+use std::borrow::Cow;
 
 /// One node of the tree: a component and what is known of it.
 #[derive(Clone, Debug)]
@@ -188,6 +189,16 @@ impl Decomposition {
         (0..self.parts.len())
             .filter(|&i| self.parts[i].children.is_empty())
             .collect()
+    }
+
+    /// The edges of part `i`'s component: those it keeps while it is a leaf, found again once it
+    /// was cut (an earlier level's local skeleton needs them).
+    pub fn part_edges(&self, i: usize) -> Cow<'_, topology::Edges> {
+        let part = &self.parts[i];
+        match part.children.is_empty() {
+            true => Cow::Borrowed(&part.edges),
+            false => Cow::Owned(topology::edges(&part.component.triangles)),
+        }
     }
 
     /// concave(C) of part `i` relative to the solid's diagonal.
